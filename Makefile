@@ -1,0 +1,35 @@
+# missionc — developer entry points. Every target creates the venv from pyproject.toml if missing.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: demo test lint unit bench golden clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/missionc check fixtures/paper_mockup.yaml
+
+lint: $(STAMP)
+	$(BIN)/ruff check missionc tests bench
+	$(BIN)/ruff format --check missionc tests bench
+	$(BIN)/mypy
+
+unit: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+test: lint unit
+
+bench: $(STAMP)
+	$(BIN)/python -m bench.run
+
+golden: $(STAMP)
+	MISSIONC_UPDATE_GOLDEN=1 $(BIN)/python -m pytest -q tests/golden
+
+clean:
+	rm -rf build .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,1 @@
+"""Frozen intermediate representations passed between the pipeline's stages."""
