@@ -109,7 +109,8 @@ class DroneRole(enum.Enum):
 
 @dataclass(frozen=True, slots=True)
 class Drone:
-    """A multirotor. `start` and `home` name a station and a home region (or station)."""
+    """A multirotor. `start` and `home` name a station and a home region (or station);
+    `pad` is where it stands at t = 0 (inside the start station; its centre by default)."""
 
     name: str
     start: str
@@ -117,6 +118,7 @@ class Drone:
     capacity: int
     v_max: Vec3
     a_max: Vec3
+    pad: Vec3
     role: DroneRole = DroneRole.ACTIVE
     span: Span = NO_SPAN
 

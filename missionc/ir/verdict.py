@@ -1,0 +1,46 @@
+"""Verdict IR: output of verification, input of emission (manifest) and of the CLI."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, slots=True)
+class ClauseResult:
+    """Exact robustness of one named clause, where (time, drone) it is worst."""
+
+    name: str
+    robustness: float
+    worst_time: float
+    drone: str | None
+
+    @property
+    def satisfied(self) -> bool:
+        return self.robustness > 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class LimitCheck:
+    """A dynamic limit re-checked on the continuous profile: peak value against the limit."""
+
+    drone: str
+    quantity: str
+    peak: float
+    limit: float
+    time: float
+
+    @property
+    def ok(self) -> bool:
+        return self.peak <= self.limit * (1.0 + 1e-6)
+
+
+@dataclass(frozen=True, slots=True)
+class Verdict:
+    """The verifier's answer: satisfied iff robustness ≥ ε and every limit holds."""
+
+    satisfied: bool
+    robustness: float
+    epsilon: float
+    sample_period: float
+    clauses: tuple[ClauseResult, ...]
+    limits: tuple[LimitCheck, ...]
