@@ -40,7 +40,13 @@ class Diagnostic:
 
     def sort_key(self) -> tuple[str, int, int, str, str]:
         s = self.span
-        return (s.file if s else "", s.line if s else 0, s.column if s else 0, self.code, self.message)
+        return (
+            s.file if s else "",
+            s.line if s else 0,
+            s.column if s else 0,
+            self.code,
+            self.message,
+        )
 
 
 class MissionError(Exception):
@@ -57,12 +63,19 @@ class DiagnosticSink:
 
     items: list[Diagnostic] = field(default_factory=list)
 
-    def error(self, code: str, message: str, span: Span | None = None, hint: str | None = None,
-              notes: tuple[str, ...] = ()) -> None:
+    def error(
+        self,
+        code: str,
+        message: str,
+        span: Span | None = None,
+        hint: str | None = None,
+        notes: tuple[str, ...] = (),
+    ) -> None:
         self.items.append(Diagnostic(code, message, span, hint, Severity.ERROR, notes))
 
-    def warning(self, code: str, message: str, span: Span | None = None,
-                hint: str | None = None) -> None:
+    def warning(
+        self, code: str, message: str, span: Span | None = None, hint: str | None = None
+    ) -> None:
         self.items.append(Diagnostic(code, message, span, hint, Severity.WARNING))
 
     def extend(self, diagnostics: Iterable[Diagnostic]) -> None:
@@ -115,10 +128,21 @@ def render_human(diags: Sequence[Diagnostic], sources: dict[str, str]) -> str:
 def to_json(d: Diagnostic) -> dict[str, object]:
     span = None
     if d.span:
-        span = {"file": d.span.file, "line": d.span.line, "column": d.span.column,
-                "end_line": d.span.end_line, "end_column": d.span.end_column}
-    return {"code": d.code, "severity": d.severity.value, "message": d.message,
-            "span": span, "hint": d.hint, "notes": list(d.notes)}
+        span = {
+            "file": d.span.file,
+            "line": d.span.line,
+            "column": d.span.column,
+            "end_line": d.span.end_line,
+            "end_column": d.span.end_column,
+        }
+    return {
+        "code": d.code,
+        "severity": d.severity.value,
+        "message": d.message,
+        "span": span,
+        "hint": d.hint,
+        "notes": list(d.notes),
+    }
 
 
 def render_json(diags: Sequence[Diagnostic]) -> str:
@@ -136,7 +160,7 @@ def render_github(diags: Sequence[Diagnostic]) -> str:
         kind = {"error": "error", "warning": "warning", "note": "notice"}[d.severity.value]
         props = [f"title={d.code}"]
         if d.span:
-            props = [f"file={d.span.file}", f"line={d.span.line}", f"col={d.span.column}"] + props
+            props = [f"file={d.span.file}", f"line={d.span.line}", f"col={d.span.column}", *props]
         msg = d.message + (f" (hint: {d.hint})" if d.hint else "")
         out.append(f"::{kind} {','.join(props)}::{esc(msg)}")
     return "\n".join(out)

@@ -10,6 +10,7 @@ sortie follows, the drone refills until `refill_end` = `land` + T_rs (rounded up
 from __future__ import annotations
 
 import enum
+import itertools
 from dataclasses import dataclass
 
 from missionc.ir.mission import ObjectiveKind
@@ -44,7 +45,7 @@ class Sortie:
         if not self.takeoff <= self.land <= self.refill_end:
             raise ValueError(f"sortie {self.drone}#{self.index}: times out of order")
         times = [self.takeoff] + [t for v in self.visits for t in (v.start, v.end)] + [self.land]
-        if any(b < a for a, b in zip(times, times[1:], strict=False)):
+        if any(b < a for a, b in itertools.pairwise(times)):
             raise ValueError(f"sortie {self.drone}#{self.index}: visits out of order")
 
     @property

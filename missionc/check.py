@@ -1,0 +1,689 @@
+"""Resolution and checking: schema-valid mission data → frozen Mission IR.
+
+Input: data and SourceMap of a mission file that passed the schema. Output: a `Mission`, or a
+`MissionError` with every MC2xx diagnostic found (unknown or duplicate names, empty boxes,
+targets inside obstacles or outside the workspace, bad starts, impossible horizons...).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from typing import Any
+
+from missionc import kinematics, powerline
+from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
+from missionc.ir.formula import Formula
+from missionc.ir.mission import (
+    AltitudeMode,
+    Box,
+    Drone,
+    DroneRole,
+    Event,
+    EventKind,
+    FailureMode,
+    Firmware,
+    Formulation,
+    Home,
+    Mission,
+    Objective,
+    ObjectiveKind,
+    Obstacle,
+    ObstacleKind,
+    Origin,
+    Requirement,
+    Safety,
+    Smoothing,
+    SolverOptions,
+    Station,
+    Target,
+    Timing,
+    Tower,
+    Vec3,
+)
+from missionc.ir.mission import Export as ExportOptions
+from missionc.ir.span import Span
+from missionc.syntax.units import Dim, to_si
+from missionc.syntax.yaml_source import Path, SourceMap
+
+FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
+
+
+class _Ctx:
+    def __init__(self, smap: SourceMap, sink: DiagnosticSink) -> None:
+        self.smap = smap
+        self.sink = sink
+
+    def span(self, path: Path) -> Span:
+        return self.smap.span(path)
+
+    def q(self, value: Any, dim: Dim, path: Path, default: float | None = None) -> float:
+        if value is None:
+            if default is None:
+                self.sink.error(
+                    "MC102",
+                    f"missing value at `{'.'.join(map(str, path))}`",
+                    self.span(path),
+                    hint="see schemas/mission.schema.json",
+                )
+                return 0.0
+            return default
+        try:
+            return to_si(value, dim)
+        except ValueError as exc:
+            self.sink.error(
+                "MC103",
+                str(exc),
+                self.span(path),
+                hint='plain numbers are SI; strings may carry a unit, e.g. "2 min"',
+            )
+            return default if default is not None else 0.0
+
+    def vec(self, value: Any, dim: Dim, path: Path) -> Vec3:
+        if not isinstance(value, list):
+            v = self.q(value, dim, path)
+            return (v, v, v)
+        vals = [self.q(x, dim, (*path, i)) for i, x in enumerate(value)]
+        return (vals[0], vals[1], vals[2])
+
+    def box(self, d: dict[str, Any], path: Path, what: str) -> Box | None:
+        lo = self.vec(d["min"], Dim.LENGTH, (*path, "min"))
+        hi = self.vec(d["max"], Dim.LENGTH, (*path, "max"))
+        bad = [ax for ax, a, b in zip("xyz", lo, hi, strict=True) if a > b]
+        if bad:
+            self.sink.error(
+                "MC203",
+                f"{what} has min > max on axis {', '.join(bad)}",
+                self.span((*path, "max")),
+                hint="swap the corners: `min` is the lower corner, `max` the upper",
+            )
+            return None
+        return Box(lo, hi)
+
+
+def resolve(
+    data: dict[str, Any],
+    smap: SourceMap,
+    sha256: str,
+    parse_formula: FormulaParser | None = None,
+    check_formula: Callable[..., list[Any]] | None = None,
+) -> Mission:
+    """Build the Mission IR from schema-valid data; raise MissionError with MC2xx findings."""
+    sink = DiagnosticSink()
+    c = _Ctx(smap, sink)
+    o = data["origin"]
+    origin = Origin(float(o["lat"]), float(o["lon"]), c.q(o["alt"], Dim.LENGTH, ("origin", "alt")))
+    ws = c.box(data["workspace"], ("workspace",), "the workspace") or Box((0, 0, 0), (0, 0, 0))
+
+    names: dict[str, Span] = {}
+
+    def declare(name: str, path: Path) -> bool:
+        span = c.smap.span((*path, "name"))
+        if name in names:
+            sink.error(
+                "MC202",
+                f"duplicate name `{name}`",
+                span,
+                hint=f"`{name}` is already defined at line {names[name].line}",
+            )
+            return False
+        names[name] = span
+        return True
+
+    obstacles: list[Obstacle] = []
+    for i, d in enumerate(data.get("obstacles") or []):
+        p: Path = ("obstacles", i)
+        b = c.box(d, p, f"obstacle `{d['name']}`")
+        if declare(d["name"], p) and b:
+            obstacles.append(Obstacle(d["name"], b, ObstacleKind.BOX, c.span(p)))
+    stations: list[Station] = []
+    broken: set[str] = set()  # names defined with errors: no follow-up diagnostics about them
+    for i, d in enumerate(data.get("stations") or []):
+        p = ("stations", i)
+        b = c.box(d, p, f"station `{d['name']}`")
+        if b is None:
+            broken.add(d["name"])
+        if declare(d["name"], p) and b:
+            stations.append(Station(d["name"], b, c.span(p)))
+            if not b.inside(ws):
+                sink.error(
+                    "MC210",
+                    f"station `{d['name']}` is not inside the workspace",
+                    c.span(p),
+                    hint="move the station or enlarge the workspace",
+                )
+    homes: list[Home] = []
+    for i, d in enumerate(data.get("homes") or []):
+        p = ("homes", i)
+        b = c.box(d, p, f"home `{d['name']}`")
+        if declare(d["name"], p) and b:
+            homes.append(Home(d["name"], b, c.span(p)))
+            if not b.inside(ws):
+                sink.error(
+                    "MC210",
+                    f"home `{d['name']}` is not inside the workspace",
+                    c.span(p),
+                    hint="move the home region or enlarge the workspace",
+                )
+    targets: list[Target] = []
+    for i, d in enumerate(data.get("targets") or []):
+        p = ("targets", i)
+        b = c.box(d, p, f"target `{d['name']}`")
+        wp = c.vec(d["wire_point"], Dim.LENGTH, (*p, "wire_point")) if "wire_point" in d else None
+        if declare(d["name"], p) and b:
+            targets.append(Target(d["name"], b, c.span(p), wp))
+
+    line = None
+    if "powerline" in data:
+        line = _powerline(c, data["powerline"], declare)
+        if line is not None:
+            targets.extend(line.targets)
+            obstacles.extend(line.obstacles)
+
+    timing = _timing(c, data["timing"])
+    sf = data["safety"]
+    safety = Safety(
+        c.q(sf["separation"], Dim.LENGTH, ("safety", "separation")),
+        c.q(sf["epsilon"], Dim.LENGTH, ("safety", "epsilon")),
+    )
+    if safety.separation < 0 or safety.epsilon < 0:
+        sink.error(
+            "MC214",
+            "separation and epsilon must not be negative",
+            c.span(("safety",)),
+            hint="distances are metres, 0 or more",
+        )
+
+    station_names = {s.name for s in stations}
+    home_names = {h.name for h in homes} | station_names
+    drones: list[Drone] = []
+    for i, d in enumerate(data["drones"]):
+        p = ("drones", i)
+        drone = _drone(c, d, p, stations, station_names, home_names, names, broken)
+        if declare(d["name"], p) and drone is not None:
+            drones.append(drone)
+    _check_pads(c, drones, safety)
+    if drones and not any(d.role is DroneRole.ACTIVE for d in drones):
+        sink.error(
+            "MC215",
+            "the mission has no active drone",
+            smap.span(("drones",), key=True),
+            hint="set `role: active` on at least one drone",
+        )
+    if not targets:
+        sink.error(
+            "MC216",
+            "the mission has no target",
+            c.span(()),
+            hint="add `targets:` or a `powerline:` section whose spans fit diverters",
+        )
+
+    for t in targets:
+        if not t.box.inside(ws):
+            sink.error(
+                "MC205",
+                f"target `{t.name}` is outside the workspace",
+                t.span,
+                hint="enlarge the workspace or move the target",
+            )
+        for ob in obstacles:
+            if t.box.intersects(ob.box):
+                sink.error(
+                    "MC204",
+                    f"target `{t.name}` overlaps obstacle `{ob.name}`",
+                    t.span,
+                    hint="move the target, or reduce the obstacle's clearance"
+                    if ob.kind is not ObstacleKind.BOX
+                    else "move the target or the obstacle",
+                )
+                break
+
+    mission_name = str(data["mission"])
+    objective = _objective(c, data.get("objective") or {})
+    smoothing_d = data.get("smoothing") or {}
+    smoothing = Smoothing(
+        float(smoothing_d.get("stl", 10.0)), float(smoothing_d.get("separation", 5.0))
+    )
+    solver = _solver(c, data.get("solver") or {})
+    export = _export(c, data.get("export") or {})
+
+    requirements: list[Requirement] = []
+    region_names = (
+        station_names
+        | {h.name for h in homes}
+        | {t.name for t in targets}
+        | {o.name for o in obstacles}
+        | {"workspace"}
+    )
+    for i, d in enumerate(data.get("requirements") or []):
+        p = ("requirements", i)
+        if not declare(d["name"], p):
+            continue
+        if parse_formula is None:
+            continue
+        from missionc.syntax.yaml_source import locate_in_scalar
+
+        text = str(d["formula"])
+        try:
+            f = parse_formula(text, locate_in_scalar(smap, (*p, "formula"), text), timing.horizon)
+        except MissionError as exc:
+            sink.extend(exc.diagnostics)
+            continue
+        if check_formula is not None:
+            sink.extend(check_formula(f, [dr.name for dr in drones], region_names, timing.horizon))
+        requirements.append(Requirement(d["name"], text, f, c.span(p)))
+
+    events = _events(c, data.get("events") or [], declare, drones, targets, stations, timing)
+
+    if not sink.has_errors:
+        _check_horizon(c, drones, targets, stations, timing, mission_name)
+    sink.check()
+    return Mission(
+        name=mission_name,
+        source_file=smap.file,
+        source_sha256=sha256,
+        origin=origin,
+        workspace=ws,
+        obstacles=tuple(obstacles),
+        stations=tuple(stations),
+        homes=tuple(homes),
+        targets=tuple(targets),
+        drones=tuple(drones),
+        timing=timing,
+        safety=safety,
+        objective=objective,
+        smoothing=smoothing,
+        solver=solver,
+        requirements=tuple(requirements),
+        events=events,
+        export=export,
+        powerline=line.powerline if line else None,
+        description=str(data.get("description", "")),
+        span=c.span(("mission",)),
+    )
+
+
+def _powerline(
+    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]
+) -> powerline.GeneratedLine | None:
+    base: Path = ("powerline",)
+    towers: list[Tower] = []
+    for i, t in enumerate(d["towers"]):
+        p: Path = (*base, "towers", i)
+        pos = [c.q(v, Dim.LENGTH, (*p, "position", k)) for k, v in enumerate(t["position"])]
+        fp = t.get("footprint", [2.0, 2.0])
+        foot = (
+            c.q(fp[0], Dim.LENGTH, (*p, "footprint", 0)),
+            c.q(fp[1], Dim.LENGTH, (*p, "footprint", 1)),
+        )
+        height = c.q(t["height"], Dim.LENGTH, (*p, "height"))
+        if height <= 0 or min(foot) < 0:
+            c.sink.error(
+                "MC217",
+                f"tower `{t['name']}` needs a positive height and footprint",
+                c.span(p),
+                hint="heights and footprints are metres, greater than 0",
+            )
+            continue
+        if declare(t["name"], p):
+            z0 = pos[2] if len(pos) == 3 else 0.0
+            towers.append(Tower(t["name"], (pos[0], pos[1], z0), height, foot, c.span(p)))
+    for a, b in itertools.pairwise(towers):
+        if math.hypot(b.base[0] - a.base[0], b.base[1] - a.base[1]) < 1e-6:
+            c.sink.error(
+                "MC217",
+                f"towers `{a.name}` and `{b.name}` stand at the same place",
+                b.span,
+                hint="consecutive towers must be apart",
+            )
+            return None
+    wires: list[powerline.WireSpec] = []
+    wire_names: set[str] = set()
+    for i, w in enumerate(d["wires"]):
+        p = (*base, "wires", i)
+        if w["name"] in wire_names:
+            c.sink.error(
+                "MC202",
+                f"duplicate wire name `{w['name']}`",
+                c.span((*p, "name")),
+                hint="give each wire its own name",
+            )
+            continue
+        wire_names.add(w["name"])
+        wires.append(
+            powerline.WireSpec(
+                w["name"],
+                c.q(w.get("lateral", 0), Dim.LENGTH, (*p, "lateral")),
+                c.q(w.get("height", 0), Dim.LENGTH, (*p, "height")),
+                c.q(w.get("sag", 0), Dim.LENGTH, (*p, "sag")),
+                c.span(p),
+            )
+        )
+    spacing = c.q(d["spacing"], Dim.LENGTH, (*base, "spacing"))
+    keep = c.q(d["keep_clear"], Dim.LENGTH, (*base, "keep_clear"))
+    hold = d["hold"]
+    size = c.vec(hold["size"], Dim.LENGTH, (*base, "hold", "size"))
+    if spacing <= 0:
+        c.sink.error(
+            "MC217",
+            "diverter spacing must be positive",
+            c.span((*base, "spacing")),
+            hint="10 m is usual on shield wires",
+        )
+        return None
+    if min(size) <= 0:
+        c.sink.error(
+            "MC217",
+            "the hold box needs a positive size",
+            c.span((*base, "hold", "size")),
+            hint="e.g. `size: [1, 1, 0.8]`",
+        )
+        return None
+    spec = powerline.LineSpec(
+        tuple(towers),
+        tuple(wires),
+        spacing,
+        keep,
+        size,
+        c.q(hold["above"], Dim.LENGTH, (*base, "hold", "above")),
+        c.q(hold.get("lateral", 0), Dim.LENGTH, (*base, "hold", "lateral")),
+        c.q(d.get("clearance", 0.5), Dim.LENGTH, (*base, "clearance")),
+        c.q(d.get("wire_piece", 5.0), Dim.LENGTH, (*base, "wire_piece")),
+    )
+    if c.sink.has_errors or len(towers) < 2:
+        return None
+    line = powerline.generate(spec)
+    for sg in line.spans:
+        if sg.n_targets == 0:
+            a, b = towers[sg.a], towers[sg.b]
+            c.sink.warning(
+                "MC218",
+                f"span {a.name}–{b.name} ({sg.length:.1f} m) is too short "
+                "for any diverter after the keep-clear distance",
+                b.span,
+                hint="reduce `keep_clear` or check the tower positions",
+            )
+    for t in line.targets:
+        declare(t.name, (*base,))
+    return line
+
+
+def _timing(c: _Ctx, d: dict[str, Any]) -> Timing:
+    p: Path = ("timing",)
+    horizon = c.q(d["horizon"], Dim.TIME, (*p, "horizon"))
+    t_ins = c.q(d["install"], Dim.TIME, (*p, "install"))
+    t_rs = c.q(d["refill"], Dim.TIME, (*p, "refill"))
+    period = c.q(d.get("period"), Dim.TIME, (*p, "period"), 1.0)
+    sample = c.q(d.get("sample"), Dim.TIME, (*p, "sample"), 0.05)
+    ok = True
+    for name, v in (("horizon", horizon), ("period", period), ("sample", sample)):
+        if v <= 0:
+            c.sink.error(
+                "MC214",
+                f"`timing.{name}` must be positive",
+                c.span((*p, name)),
+                hint="durations are seconds, greater than 0",
+            )
+            ok = False
+    for name, v in (("install", t_ins), ("refill", t_rs)):
+        if v < 0:
+            c.sink.error(
+                "MC214",
+                f"`timing.{name}` must not be negative",
+                c.span((*p, name)),
+                hint="dwell times are seconds, 0 or more",
+            )
+            ok = False
+    if not ok:
+        return Timing(1.0, 0.0, 0.0)
+    ratio = period / sample
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        c.sink.error(
+            "MC214",
+            f"the sample period {sample:g} s does not divide the motion period {period:g} s",
+            c.span((*p, "sample")),
+            hint="pick a sample period such as period/20",
+        )
+    elif sample > period:
+        c.sink.error(
+            "MC214",
+            "the sample period is longer than the motion period",
+            c.span((*p, "sample")),
+            hint="pick a sample period such as period/20",
+        )
+    if horizon / period > 200_000:
+        c.sink.error(
+            "MC214",
+            "the horizon has more than 200000 motion periods",
+            c.span((*p, "horizon")),
+            hint="raise `timing.period`",
+        )
+    return Timing(horizon, t_ins, t_rs, period, sample)
+
+
+def _drone(
+    c: _Ctx,
+    d: dict[str, Any],
+    p: Path,
+    stations: list[Station],
+    station_names: set[str],
+    home_names: set[str],
+    names: dict[str, Span],
+    broken: set[str],
+) -> Drone | None:
+    ok = True
+    start = d["start"]
+    if start in broken:
+        return None
+    if start not in station_names:
+        what = "is not a station" if start in names else "is not defined"
+        c.sink.error(
+            "MC206",
+            f"drone `{d['name']}` starts at `{start}`, which {what}",
+            c.span((*p, "start")),
+            hint=did_you_mean(start, station_names),
+        )
+        ok = False
+    home = d.get("home", start)
+    if home not in home_names and "home" in d:
+        c.sink.error(
+            "MC201",
+            f"unknown home `{home}` of drone `{d['name']}`",
+            c.span((*p, "home")),
+            hint=did_you_mean(home, home_names),
+        )
+        ok = False
+    capacity = d["capacity"]
+    if capacity < 1:
+        c.sink.error(
+            "MC207",
+            f"drone `{d['name']}` has capacity {capacity}",
+            c.span((*p, "capacity")),
+            hint="a drone carries at least one diverter",
+        )
+        ok = False
+    v_max = c.vec(d["max_velocity"], Dim.SPEED, (*p, "max_velocity"))
+    a_max = c.vec(d["max_acceleration"], Dim.ACCEL, (*p, "max_acceleration"))
+    for field, vec in (("max_velocity", v_max), ("max_acceleration", a_max)):
+        if min(vec) <= 0:
+            c.sink.error(
+                "MC219",
+                f"drone `{d['name']}`: `{field}` must be positive on every axis",
+                c.span((*p, field)),
+                hint="a zero limit forbids motion on that axis",
+            )
+            ok = False
+    if not ok:
+        return None
+    st = next(s for s in stations if s.name == start)
+    pad = st.box.center
+    if "pad" in d:
+        pad = c.vec(d["pad"], Dim.LENGTH, (*p, "pad"))
+        if not st.box.contains(pad):
+            c.sink.error(
+                "MC210",
+                f"the pad of drone `{d['name']}` is outside station `{start}`",
+                c.span((*p, "pad")),
+                hint=f"pick a point inside {st.box.lo}–{st.box.hi}",
+            )
+            return None
+    role = DroneRole(d.get("role", "active"))
+    return Drone(d["name"], start, home, capacity, v_max, a_max, pad, role, c.span(p))
+
+
+def _check_pads(c: _Ctx, drones: list[Drone], safety: Safety) -> None:
+    for i, a in enumerate(drones):
+        for b in drones[i + 1 :]:
+            dist = math.dist(a.pad, b.pad)
+            if dist < safety.separation:
+                c.sink.error(
+                    "MC220",
+                    f"drones `{a.name}` and `{b.name}` start {dist:.2f} m apart, "
+                    f"closer than the separation {safety.separation:g} m",
+                    b.span,
+                    hint="give each drone its own `pad` inside the station",
+                )
+
+
+def _objective(c: _Ctx, d: dict[str, Any]) -> Objective:
+    balance = d.get("balance")
+    return Objective(
+        ObjectiveKind(d.get("kind", "makespan")),
+        c.q(balance, Dim.LENGTH, ("objective", "balance")) if balance is not None else None,
+        float(d.get("energy_weight", 0.0)),
+    )
+
+
+def _solver(c: _Ctx, d: dict[str, Any]) -> SolverOptions:
+    a = d.get("assignment") or {}
+    t = d.get("trajectory") or {}
+    dflt = SolverOptions()
+    return SolverOptions(
+        c.q(
+            a.get("time_limit"),
+            Dim.TIME,
+            ("solver", "assignment", "time_limit"),
+            dflt.assign_time_limit,
+        ),
+        float(a.get("gap", dflt.assign_gap)),
+        int(t.get("max_iter", dflt.nlp_max_iter)),
+        float(t.get("tol", dflt.nlp_tol)),
+        Formulation(t.get("formulation", dflt.formulation.value)),
+    )
+
+
+def _export(c: _Ctx, d: dict[str, Any]) -> ExportOptions:
+    dflt = ExportOptions()
+    return ExportOptions(
+        Firmware(d.get("firmware", dflt.firmware.value)),
+        AltitudeMode(d.get("altitude_mode", dflt.altitude_mode.value)),
+        c.q(d.get("cruise_speed"), Dim.SPEED, ("export", "cruise_speed"), dflt.cruise_speed),
+        bool(d.get("nav_delay", dflt.nav_delay)),
+        c.q(d.get("path_tolerance"), Dim.LENGTH, ("export", "path_tolerance"), dflt.path_tolerance),
+    )
+
+
+_EVENT_NEEDS = {
+    EventKind.DRONE_FAILURE: ("drone", "time"),
+    EventKind.INSTALL_FAILURE: ("target",),
+    EventKind.STATION_CLOSED: ("station", "time"),
+    EventKind.DRONE_DELAY: ("drone", "time", "delay"),
+}
+
+
+def _events(
+    c: _Ctx,
+    items: list[dict[str, Any]],
+    declare: Callable[[str, Path], bool],
+    drones: list[Drone],
+    targets: list[Target],
+    stations: list[Station],
+    timing: Timing,
+) -> tuple[Event, ...]:
+    out: list[Event] = []
+    pools = {
+        "drone": {d.name for d in drones},
+        "target": {t.name for t in targets},
+        "station": {s.name for s in stations},
+    }
+    for i, d in enumerate(items):
+        p: Path = ("events", i)
+        kind = EventKind(d["kind"])
+        ok = declare(d["name"], p)
+        for need in _EVENT_NEEDS[kind]:
+            if need not in d:
+                c.sink.error(
+                    "MC102",
+                    f"event `{d['name']}` ({kind.value}) needs `{need}`",
+                    c.span(p),
+                    hint=f"add `{need}:`",
+                )
+                ok = False
+        for field in ("drone", "target", "station"):
+            if field in d and d[field] not in pools[field]:
+                c.sink.error(
+                    "MC201",
+                    f"unknown {field} `{d[field]}` in event `{d['name']}`",
+                    c.span((*p, field)),
+                    hint=did_you_mean(d[field], pools[field]),
+                )
+                ok = False
+        time = c.q(d.get("time"), Dim.TIME, (*p, "time"), 0.0)
+        if not 0 <= time <= timing.horizon:
+            c.sink.error(
+                "MC208",
+                f"event `{d['name']}` at {time:g} s is outside the horizon "
+                f"[0, {timing.horizon:g}] s",
+                c.span((*p, "time")),
+            )
+            ok = False
+        if ok:
+            out.append(
+                Event(
+                    d["name"],
+                    kind,
+                    time,
+                    d.get("drone"),
+                    d.get("target"),
+                    d.get("station"),
+                    c.q(d.get("delay"), Dim.TIME, (*p, "delay"), 0.0),
+                    FailureMode(d.get("mode", "land_at_station")),
+                    c.span(p),
+                )
+            )
+    return tuple(out)
+
+
+def _check_horizon(
+    c: _Ctx,
+    drones: list[Drone],
+    targets: list[Target],
+    stations: list[Station],
+    timing: Timing,
+    mission: str,
+) -> None:
+    """MC209: a target no active drone can reach, hold and leave to a station within T_N."""
+    active = [d for d in drones if d.role is DroneRole.ACTIVE] or drones
+    worst: tuple[float, Target | None] = (0.0, None)
+    for t in targets:
+        best = math.inf
+        centre = t.box.center
+        for d in active:
+            go = kinematics.leg_time(d.pad, centre, d.v_max, d.a_max)
+            back = min(
+                kinematics.leg_time(centre, s.box.center, d.v_max, d.a_max) for s in stations
+            )
+            best = min(best, go + timing.t_install + back)
+        if best > worst[0]:
+            worst = (best, t)
+    need, target = worst
+    if target is not None and need > timing.horizon:
+        c.sink.error(
+            "MC209",
+            f"target `{target.name}` needs at least {need:.1f} s (fly there, "
+            f"install, fly to a station) but the horizon is {timing.horizon:g} s",
+            c.span(("timing", "horizon")),
+            hint=f"raise `timing.horizon` to more than {math.ceil(need)} s or move a "
+            "station closer",
+        )

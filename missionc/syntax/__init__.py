@@ -1,0 +1,1 @@
+"""Reading mission files: YAML with source positions, units, schema, STL expressions."""

@@ -1,0 +1,77 @@
+"""Loading a mission file: bytes → YAML with positions → schema → resolved Mission IR.
+
+Input: a path (or text and a display name). Output: a `Mission`; or a `MissionError` whose
+diagnostics (MC1xx for syntax and shape, MC2xx for meaning) point at file:line:col.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+from missionc.check import resolve
+from missionc.diagnostics import DiagnosticSink, MissionError
+from missionc.ir.mission import Mission
+from missionc.ir.span import Span
+from missionc.syntax.schema import validate
+from missionc.syntax.yaml_source import load_yaml
+
+
+def read_source(path: str | Path) -> tuple[str, str]:
+    """(text, sha256 of the bytes) of a mission file; MC105 if unreadable or not UTF-8."""
+    p = Path(path)
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        sink = DiagnosticSink()
+        sink.error("MC105", f"cannot read {p}: {exc.strerror}", None, hint="check the path")
+        raise MissionError(sink.items) from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[: exc.start].count(b"\n") + 1
+        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
+        sink = DiagnosticSink()
+        sink.error(
+            "MC105",
+            "the mission file is not valid UTF-8",
+            Span(str(p), line, col),
+            hint="save the file as UTF-8",
+        )
+        raise MissionError(sink.items) from None
+    return text, hashlib.sha256(raw).hexdigest()
+
+
+def load_mission_text(text: str, file: str, sha256: str | None = None) -> Mission:
+    """Parse, validate and resolve mission text; `file` names it in diagnostics."""
+    if sha256 is None:
+        sha256 = hashlib.sha256(text.encode("utf-8")).hexdigest()
+    if "\x00" in text:
+        sink = DiagnosticSink()
+        line = text[: text.index("\x00")].count("\n") + 1
+        sink.error("MC101", "the mission file contains a NUL character", Span(file, line, 1))
+        raise MissionError(sink.items)
+    data, smap = load_yaml(text, file)
+    if not isinstance(data, dict):
+        sink = DiagnosticSink()
+        sink.error(
+            "MC102",
+            "the mission file must be a mapping of fields",
+            smap.span(()),
+            hint="start with `mission: <name>`",
+        )
+        raise MissionError(sink.items)
+    problems = validate(data, smap)
+    if problems:
+        raise MissionError(problems)
+    try:  # the STL expression parser lands separately; until then requirements are skipped
+        from missionc.syntax import formula
+    except ImportError:
+        return resolve(data, smap, sha256)
+    return resolve(data, smap, sha256, formula.parse_formula, formula.check_formula)
+
+
+def load_mission(path: str | Path) -> Mission:
+    """Load and check the mission file at `path`."""
+    text, sha = read_source(path)
+    return load_mission_text(text, str(path), sha)

@@ -1,0 +1,157 @@
+"""YAML loading that keeps source positions.
+
+Input: mission file text. Output: plain Python data (dicts, lists, scalars) and a map from
+each value's path (tuple of keys and indices) to its Span, so that later stages can point
+diagnostics at the exact line and column. Duplicate keys are diagnostics, not silent overwrites.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from missionc.diagnostics import DiagnosticSink, MissionError
+from missionc.ir.span import Span
+
+Path = tuple[str | int, ...]
+
+
+@dataclass
+class SourceMap:
+    """Spans of every node by path; `key_spans` hold the span of a mapping key."""
+
+    file: str
+    text: str
+    spans: dict[Path, Span] = field(default_factory=dict)
+    key_spans: dict[Path, Span] = field(default_factory=dict)
+    scalar_styles: dict[Path, str | None] = field(default_factory=dict)
+
+    def span(self, path: Path, *, key: bool = False) -> Span:
+        """The span of `path`, or of its closest ancestor that has one."""
+        table = self.key_spans if key else self.spans
+        p = tuple(path)
+        while p:
+            if p in table:
+                return table[p]
+            if key and p in self.spans:
+                return self.spans[p]
+            p = p[:-1]
+        return self.spans.get((), Span(self.file, 1, 1))
+
+
+def _span(file: str, node: yaml.Node) -> Span:
+    s, e = node.start_mark, node.end_mark
+    return Span(file, s.line + 1, s.column + 1, e.line + 1, e.column + 1)
+
+
+_SCALAR_LOADER = yaml.SafeLoader("")
+
+
+def _scalar(node: yaml.ScalarNode) -> Any:
+    return _SCALAR_LOADER.construct_object(node, deep=True)
+
+
+def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
+    """Parse YAML text into data and a SourceMap; raise MissionError(MC101/MC106) on failure."""
+    smap = SourceMap(file, text)
+    sink = DiagnosticSink()
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        problem = exc.problem or exc.context or "invalid YAML"
+        sink.error(
+            "MC101",
+            f"YAML syntax error: {problem}",
+            Span(file, line, col, line, col + 1),
+            hint="check indentation, colons and brackets on this line or the one before",
+        )
+        raise MissionError(sink.items) from None
+    except yaml.YAMLError as exc:
+        sink.error("MC101", f"YAML syntax error: {exc}", Span(file, 1, 1))
+        raise MissionError(sink.items) from None
+    if root is None:
+        sink.error(
+            "MC102",
+            "the mission file is empty",
+            Span(file, 1, 1),
+            hint="start with `mission: <name>`; see schemas/mission.schema.json",
+        )
+        raise MissionError(sink.items)
+
+    def build(node: yaml.Node, path: Path) -> Any:
+        smap.spans[path] = _span(file, node)
+        if isinstance(node, yaml.MappingNode):
+            out: dict[str, Any] = {}
+            for knode, vnode in node.value:
+                if not isinstance(knode, yaml.ScalarNode):
+                    sink.error("MC102", "mapping keys must be plain names", _span(file, knode))
+                    continue
+                key = str(knode.value)
+                if key == "<<":
+                    sink.error(
+                        "MC102",
+                        "YAML merge keys are not supported",
+                        _span(file, knode),
+                        hint="write the fields out explicitly",
+                    )
+                    continue
+                if key in out:
+                    first = smap.key_spans[(*path, key)]
+                    sink.error(
+                        "MC106",
+                        f"duplicate key `{key}`",
+                        _span(file, knode),
+                        hint=f"`{key}` is already set at line {first.line}",
+                    )
+                    continue
+                smap.key_spans[(*path, key)] = _span(file, knode)
+                out[key] = build(vnode, (*path, key))
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            return [build(v, (*path, i)) for i, v in enumerate(node.value)]
+        assert isinstance(node, yaml.ScalarNode)
+        smap.scalar_styles[path] = node.style
+        try:
+            return _scalar(node)
+        except (yaml.YAMLError, ValueError, OverflowError) as exc:
+            sink.error("MC101", f"cannot read value {node.value!r}: {exc}", _span(file, node))
+            return None
+
+    data = build(root, ())
+    sink.check()
+    return data, smap
+
+
+def locate_in_scalar(smap: SourceMap, path: Path, value: str) -> Callable[[int, int], Span]:
+    """A `locate(start, end) -> Span` function for text inside the scalar at `path`.
+
+    Exact for plain and quoted one-line scalars and for literal block scalars (`|`);
+    other styles map to the scalar's first line."""
+    base = smap.span(path)
+    style = smap.scalar_styles.get(path)
+    raw_lines = smap.text.splitlines()
+
+    def locate(start: int, end: int) -> Span:
+        if style in (None, "'", '"'):
+            shift = 0 if style is None else 1
+            col = base.column + shift + start
+            return Span(base.file, base.line, col, base.line, col + max(1, end - start))
+        if style == "|":
+            before = value[:start]
+            row = before.count("\n")
+            col0 = start - (before.rfind("\n") + 1)
+            line_no = base.line + 1 + row
+            indent = 0
+            if line_no - 1 < len(raw_lines):
+                line = raw_lines[line_no - 1]
+                indent = len(line) - len(line.lstrip(" "))
+            col = indent + col0 + 1
+            return Span(base.file, line_no, col, line_no, col + max(1, end - start))
+        return base
+
+    return locate
