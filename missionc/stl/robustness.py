@@ -1,0 +1,390 @@
+"""Exact (space) robustness of an STL spec on sampled signals.
+
+Input: a `Spec` and `Signals`. Output: a `SpecResult` with the overall robustness of φ at
+t = 0 (min over clauses) and per clause its value, the time and the drone of the sample that
+decides it (the critical sample, found by following the argmin/argmax down the formula).
+
+Semantics on samples t_k = k·T_s (docs/stl.md): min for ∧/always, max for ∨/eventually,
+negation for ¬; a window [a, b] covers the sample offsets `sample_bounds(a, b, T_s)`, cut at
+the last sample (an empty window gives always = +inf, eventually = −inf; the checker rejects
+formulas whose windows at t = 0 reach past the horizon). Discrete predicates are Boolean:
++inf when they hold, −inf when they do not.
+
+Evaluation is sparse and vectorised: a node is evaluated only at the sample indices its parent
+needs; ∧ evaluates its cheap (discrete) children first and the others only where the running
+min is not already −inf (∨ symmetric), which prunes the tr clauses to the few windows that end
+with an installation. Windows use van Herk / Gil-Werman minima or a gather, never a Python
+loop over windows. Results are identical to the recursive definition.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.ir.formula import ArithOp, CmpOp, SignalKind
+from missionc.ir.stl import (
+    Always,
+    And,
+    Bin,
+    Clause,
+    Compare,
+    Const,
+    Distance,
+    EventKind,
+    Eventually,
+    InBox,
+    Not,
+    Num,
+    Or,
+    OutBox,
+    PayloadCmp,
+    PlanEvent,
+    SExpr,
+    Sig,
+    Spec,
+    StlFormula,
+    Until,
+)
+from missionc.ir.verdict import ClauseResult
+from missionc.stl.signals import Signals
+from missionc.stl.windows import sample_bounds, sliding_max, sliding_min, until_unbounded
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+_GATHER_LIMIT = 4_000_000
+
+
+@dataclass(frozen=True, slots=True)
+class SpecResult:
+    """Robustness of φ (min over clauses) and of each clause; `worst` names the minimum."""
+
+    robustness: float
+    clauses: tuple[ClauseResult, ...]
+    worst: str | None
+
+    def clause(self, name: str) -> ClauseResult:
+        return next(c for c in self.clauses if c.name == name)
+
+
+def _is_discrete(f: StlFormula) -> bool:
+    if isinstance(f, PayloadCmp | PlanEvent | Const):
+        return True
+    if isinstance(f, InBox | OutBox | Distance | Compare):
+        return False
+    if isinstance(f, Not | Always | Eventually):
+        return _is_discrete(f.child)
+    if isinstance(f, And | Or):
+        return all(_is_discrete(c) for c in f.children)
+    return _is_discrete(f.left) and _is_discrete(f.right)
+
+
+def _cost(f: StlFormula) -> int:
+    if _is_discrete(f):
+        return 0
+    if isinstance(f, InBox | OutBox | Distance | Compare):
+        return 1
+    return 2
+
+
+def _cmp(op: CmpOp, a: FloatArray, b: float) -> NDArray[np.bool_]:
+    if op is CmpOp.LT:
+        return a < b
+    if op is CmpOp.LE:
+        return a <= b
+    if op is CmpOp.GT:
+        return a > b
+    return a >= b
+
+
+def _bool(mask: NDArray[np.bool_]) -> FloatArray:
+    return np.where(mask, np.inf, -np.inf)
+
+
+class Evaluator:
+    """Exact robustness of formulas on one `Signals`, at arbitrary sample indices.
+
+    `at(f, idx)` → values at the sorted unique indices `idx`; `trace(f, k)` → (value, critical
+    sample, drone). Dense results of discrete subformulas are cached by value."""
+
+    def __init__(self, signals: Signals) -> None:
+        self.s = signals
+        self.k = signals.n_samples
+        self.ts = signals.sample_period
+        self._dense: dict[StlFormula, FloatArray] = {}
+        self._events: dict[PlanEvent, FloatArray] = {}
+        self._discrete: dict[int, bool] = {}
+
+    # ------------------------------------------------------------------ helpers
+    def _disc(self, f: StlFormula) -> bool:
+        key = id(f)
+        hit = self._discrete.get(key)
+        if hit is None:
+            hit = _is_discrete(f)
+            self._discrete[key] = hit
+        return hit
+
+    def _take(self, arr: FloatArray, idx: IntArray) -> FloatArray:
+        n = idx.shape[0]
+        if n and int(idx[-1]) - int(idx[0]) + 1 == n:
+            return arr[int(idx[0]) : int(idx[-1]) + 1]
+        return arr[idx]
+
+    def full(self) -> IntArray:
+        return np.arange(self.k, dtype=np.int64)
+
+    # ------------------------------------------------------------------ values
+    def expr(self, e: SExpr, idx: IntArray) -> FloatArray:
+        if isinstance(e, Num):
+            return np.full(idx.shape[0], e.value)
+        if isinstance(e, Sig):
+            return self.signal(e, idx)
+        a, b = self.expr(e.left, idx), self.expr(e.right, idx)
+        if e.op is ArithOp.ADD:
+            return a + b
+        if e.op is ArithOp.SUB:
+            return a - b
+        return a * b
+
+    def signal(self, sig: Sig, idx: IntArray) -> FloatArray:
+        k = sig.kind
+        if k is SignalKind.DIST:
+            p = self._take(self.s.position(sig.drones[0]), idx)
+            q = self._take(self.s.position(sig.drones[1]), idx)
+            dist: FloatArray = np.sqrt(np.sum((p - q) ** 2, axis=1))
+            return dist
+        axis = {"x": 0, "y": 1, "z": 2, "vx": 0, "vy": 1, "vz": 2}
+        if k in (SignalKind.X, SignalKind.Y, SignalKind.Z):
+            return self._take(self.s.position(sig.drones[0]), idx)[:, axis[k.value]].copy()
+        v = self._take(self.s.velocity(sig.drones[0]), idx)
+        if k is SignalKind.SPEED:
+            speed: FloatArray = np.sqrt(np.sum(v**2, axis=1))
+            return speed
+        return v[:, axis[k.value]].copy()
+
+    def box_margin(self, drone: str, lo: FloatArray, hi: FloatArray, idx: IntArray) -> FloatArray:
+        p = self._take(self.s.position(drone), idx)
+        out: FloatArray = np.minimum(p - lo, hi - p).min(axis=1)
+        return out
+
+    def predicate(self, f: StlFormula, idx: IntArray) -> FloatArray:
+        if isinstance(f, InBox | OutBox):
+            m = self.box_margin(f.drone, np.asarray(f.box.lo), np.asarray(f.box.hi), idx)
+            return m if isinstance(f, InBox) else -m
+        if isinstance(f, Distance):
+            p = self._take(self.s.position(f.drone), idx)
+            q = self._take(self.s.position(f.other), idx)
+            out: FloatArray = np.sqrt(np.sum((p - q) ** 2, axis=1)) - f.radius
+            return out
+        if isinstance(f, Compare):
+            diff = self.expr(f.left, idx) - self.expr(f.right, idx)
+            return diff if f.op in (CmpOp.GT, CmpOp.GE) else -diff
+        if isinstance(f, Const):
+            return np.full(idx.shape[0], np.inf if f.value else -np.inf)
+        if isinstance(f, PayloadCmp):
+            return _bool(_cmp(f.op, self._take(self.s.payload_of(f.drone), idx), f.value))
+        assert isinstance(f, PlanEvent)
+        return self._take(self._event(f), idx)
+
+    def _event(self, f: PlanEvent) -> FloatArray:
+        hit = self._events.get(f)
+        if hit is None:
+            hit = self._event_dense(f)
+            self._events[f] = hit
+        return hit
+
+    def _event_dense(self, f: PlanEvent) -> FloatArray:
+        if f.kind is EventKind.DONE:
+            t = self.s.times
+            return _bool(t >= self.s.finish.get(f.drone, 0.0) - 1e-9 * max(1.0, float(t[-1])))
+        pay = self.s.payload_of(f.drone)
+        nxt = np.append(pay[1:], pay[-1])
+        if f.kind is EventKind.INSTALL:
+            mask = nxt == pay - 1.0
+        else:
+            mask = nxt > pay
+        mask[-1] = False
+        return _bool(mask)
+
+    # ------------------------------------------------------------------ evaluation
+    def at(self, f: StlFormula, idx: IntArray) -> FloatArray:
+        """Robustness of f at the sorted unique sample indices idx."""
+        if idx.shape[0] == 0:
+            return np.empty(0)
+        if self._disc(f) and not isinstance(f, PayloadCmp | PlanEvent | Const):
+            dense = self._dense.get(f)
+            if dense is None:
+                dense = self._compute(f, self.full())
+                self._dense[f] = dense
+            return self._take(dense, idx)
+        return self._compute(f, idx)
+
+    def _compute(self, f: StlFormula, idx: IntArray) -> FloatArray:
+        if isinstance(f, Not):
+            return -self.at(f.child, idx)
+        if isinstance(f, And | Or):
+            return self._junction(f, idx)
+        if isinstance(f, Always | Eventually):
+            ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+            return self.window(f.child, idx, ia, ib, isinstance(f, Always))
+        if isinstance(f, Until):
+            return self._until(f, idx)
+        return self.predicate(f, idx)
+
+    def _junction(self, f: And | Or, idx: IntArray) -> FloatArray:
+        is_and = isinstance(f, And)
+        dead = -np.inf if is_and else np.inf
+        order = sorted(f.children, key=_cost)
+        out = np.full(idx.shape[0], np.inf if is_and else -np.inf)
+        live = np.arange(idx.shape[0])
+        for c in order:
+            if live.shape[0] == 0:
+                break
+            vals = self.at(c, idx[live])
+            if is_and:
+                out[live] = np.minimum(out[live], vals)
+            else:
+                out[live] = np.maximum(out[live], vals)
+            live = live[out[live] != dead]
+        return out
+
+    def window(
+        self, child: StlFormula, idx: IntArray, ia: int, ib: int, is_min: bool
+    ) -> FloatArray:
+        """min (or max) of child over samples [k + ia, min(k + ib, K − 1)] for k in idx."""
+        neutral = np.inf if is_min else -np.inf
+        out = np.full(idx.shape[0], neutral)
+        if ia > ib:
+            return out
+        valid = np.flatnonzero(idx + ia <= self.k - 1)
+        if valid.shape[0] == 0:
+            return out
+        ks = idx[valid]
+        w = ib - ia + 1
+        lo_r = int(ks[0]) + ia
+        hi_r = min(int(ks[-1]) + ib, self.k - 1)
+        span = hi_r - lo_r + 1
+        if ks.shape[0] * w <= min(_GATHER_LIMIT, 2 * span):
+            offs = ks[:, None] + np.arange(ia, ib + 1)[None, :]
+            ok = offs <= self.k - 1
+            need = np.unique(offs[ok])
+            vals = self.at(child, need)
+            mat = np.full(offs.shape, neutral)
+            mat[ok] = vals[np.searchsorted(need, offs[ok])]
+            out[valid] = mat.min(axis=1) if is_min else mat.max(axis=1)
+            return out
+        vals = self.at(child, np.arange(lo_r, hi_r + 1, dtype=np.int64))
+        # pad so that every k in [ks[0], ks[-1]] has a full window
+        total = int(ks[-1]) - int(ks[0]) + w
+        padded = np.full(total, neutral)
+        padded[:span] = vals
+        red = sliding_min(padded, w) if is_min else sliding_max(padded, w)
+        out[valid] = red[ks - ks[0]]
+        return out
+
+    def _until(self, f: Until, idx: IntArray) -> FloatArray:
+        ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+        out = np.full(idx.shape[0], -np.inf)
+        if ia > ib:
+            return out
+        first = self.window(f.left, idx, 0, ia - 1, True)
+        some = self.window(f.right, idx, ia, ib, False)
+        valid = np.flatnonzero(idx + ia <= self.k - 1)
+        if valid.shape[0] == 0:
+            return out
+        start = int(idx[valid[0]]) + ia
+        rng = np.arange(start, self.k, dtype=np.int64)
+        u = until_unbounded(self.at(f.left, rng), self.at(f.right, rng))
+        later = np.full(idx.shape[0], -np.inf)
+        later[valid] = u[idx[valid] + ia - start]
+        res: FloatArray = np.minimum(np.minimum(first, some), later)
+        return res
+
+    # ------------------------------------------------------------------ critical samples
+    def trace(self, f: StlFormula, k: int) -> tuple[float, int, str | None]:
+        """(robustness at k, the sample that decides it, the drone of its predicate)."""
+        if isinstance(f, Not):
+            v, kk, d = self.trace(f.child, k)
+            return -v, kk, d
+        if isinstance(f, And | Or):
+            best: tuple[float, int, str | None] | None = None
+            for c in f.children:
+                r = self.trace(c, k)
+                if best is None or (r[0] < best[0] if isinstance(f, And) else r[0] > best[0]):
+                    best = r
+            assert best is not None
+            return best
+        if isinstance(f, Always | Eventually):
+            ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+            is_min = isinstance(f, Always)
+            hi = min(k + ib, self.k - 1)
+            if k + ia > hi:
+                return (np.inf if is_min else -np.inf), k, None
+            rng = np.arange(k + ia, hi + 1, dtype=np.int64)
+            vals = self.at(f.child, rng)
+            j = int(np.argmin(vals) if is_min else np.argmax(vals))
+            return self.trace(f.child, int(rng[j]))
+        if isinstance(f, Until):
+            return self._trace_until(f, k)
+        value = float(self.predicate(f, np.array([k], dtype=np.int64))[0])
+        return value, k, _drone_of(f)
+
+    def _trace_until(self, f: Until, k: int) -> tuple[float, int, str | None]:
+        ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+        hi = min(k + ib, self.k - 1)
+        if ia > ib or k + ia > hi:
+            return -np.inf, k, None
+        rng = np.arange(k, hi + 1, dtype=np.int64)
+        phi = self.at(f.left, rng)
+        psi = self.at(f.right, rng)
+        pre = np.concatenate(([np.inf], np.minimum.accumulate(phi)))[:-1]  # min phi[k..j-1]
+        cand = np.minimum(psi, pre)[ia:]
+        j = int(np.argmax(cand)) + ia
+        if psi[j] <= pre[j]:
+            return self.trace(f.right, k + j)
+        i = int(np.argmin(phi[:j]))
+        return self.trace(f.left, k + i)
+
+
+def _drone_of(f: StlFormula) -> str | None:
+    if isinstance(f, InBox | OutBox | Distance | PayloadCmp | PlanEvent):
+        return f.drone
+    if isinstance(f, Compare):
+        for e in (f.left, f.right):
+            d = _expr_drone(e)
+            if d is not None:
+                return d
+    return None
+
+
+def _expr_drone(e: SExpr) -> str | None:
+    if isinstance(e, Sig):
+        return e.drones[0]
+    if isinstance(e, Bin):
+        return _expr_drone(e.left) or _expr_drone(e.right)
+    return None
+
+
+def evaluate_clause(clause: Clause, ev: Evaluator) -> ClauseResult:
+    """Robustness of one clause at t = 0 with its critical time and drone."""
+    value, k, drone = ev.trace(clause.formula, 0)
+    t = float(ev.s.times[min(k, ev.k - 1)])
+    return ClauseResult(clause.name, float(value), t, drone if drone else clause.drone)
+
+
+def evaluate(spec: Spec, signals: Signals) -> SpecResult:
+    """Exact robustness of every clause and of φ (their min) at t = 0."""
+    ev = Evaluator(signals)
+    results = tuple(evaluate_clause(c, ev) for c in spec.clauses)
+    if not results:
+        return SpecResult(float("inf"), (), None)
+    worst = min(results, key=lambda r: r.robustness)
+    return SpecResult(worst.robustness, results, worst.name)
+
+
+def robustness(f: StlFormula, signals: Signals, k: int = 0) -> float:
+    """Exact robustness of one formula at sample k."""
+    return float(Evaluator(signals).at(f, np.array([k], dtype=np.int64))[0])
