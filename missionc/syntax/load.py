@@ -13,6 +13,7 @@ from missionc.check import resolve
 from missionc.diagnostics import DiagnosticSink, MissionError
 from missionc.ir.mission import Mission
 from missionc.ir.span import Span
+from missionc.syntax import formula
 from missionc.syntax.schema import validate
 from missionc.syntax.yaml_source import load_yaml
 
@@ -64,10 +65,6 @@ def load_mission_text(text: str, file: str, sha256: str | None = None) -> Missio
     problems = validate(data, smap)
     if problems:
         raise MissionError(problems)
-    try:  # the STL expression parser lands separately; until then requirements are skipped
-        from missionc.syntax import formula
-    except ImportError:
-        return resolve(data, smap, sha256)
     return resolve(data, smap, sha256, formula.parse_formula, formula.check_formula)
 
 
