@@ -118,7 +118,7 @@ def lower(mission: Mission) -> Spec:
                 0.0, t_ins, And((PayloadCmp(d.name, CmpOp.GT, 0.0), InBox(d.name, q.box, q.name)))
             )
             drop = Eventually(Interval(t_ins, t_ins), PlanEvent(d.name, EventKind.INSTALL))
-            options.append(And((drop, hold)))
+            options.append(And((hold, drop)))
         body = options[0] if len(options) == 1 else Or(tuple(options))
         clauses.append(
             Clause(
