@@ -1,0 +1,148 @@
+"""From the plan and trajectory to per-sortie missions, and the check of what will be flown.
+
+Input: Mission, Plan, Trajectory. Output: dense samples of every drone, a `SortieMission`
+per (drone, sortie) (reduced waypoints → items, validated against the firmware: MC502,
+MC503), the fleet's autopilot positions over the whole horizon, and MC501 when that flown
+path breaks a safety clause (workspace, obstacles, separation between the drones' autopilot
+paths), judged by `missionc.verify.safety.check_safety`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.diagnostics import Diagnostic
+from missionc.emit.firmware import profile_for, validate_items
+from missionc.emit.sortie_items import SortieMission, build_sortie, file_items, sortie_start
+from missionc.emit.waypoints import deviation, path_positions, reduce_sortie
+from missionc.ir.mission import Mission
+from missionc.ir.plan import Plan
+from missionc.ir.trajectory import Trajectory
+from missionc.trajectory.primitives import sample
+from missionc.verify.safety import check_safety
+
+FloatArray = NDArray[np.float64]
+
+COORDINATE_RESOLUTION = 0.02
+"""m: what 1e-7 degree and millimetre altitudes can represent (≈ 1.1 cm, rounded up)."""
+
+
+@dataclass(frozen=True, slots=True)
+class DroneSamples:
+    """Dense samples of one drone: positions, velocities, accelerations [K, 3]."""
+
+    pos: FloatArray
+    vel: FloatArray
+    acc: FloatArray
+
+
+@dataclass(frozen=True, slots=True)
+class FleetSamples:
+    times: FloatArray
+    drones: Mapping[str, DroneSamples]
+
+
+def sample_fleet(mission: Mission, trajectory: Trajectory) -> FleetSamples:
+    """Every drone's trajectory sampled at T_s on one common grid (drones by name)."""
+    times: FloatArray | None = None
+    out: dict[str, DroneSamples] = {}
+    for dt in sorted(trajectory.drones, key=lambda d: d.drone):
+        t, p, v, a = sample(dt, trajectory.period, mission.timing.sample_period)
+        if times is None:
+            times = t
+        elif t.shape != times.shape:
+            raise ValueError(f"trajectory of `{dt.drone}` has another length than the others")
+        out[dt.drone] = DroneSamples(p, v, a)
+    if times is None:
+        times = np.zeros(1)
+    return FleetSamples(times, out)
+
+
+@dataclass(frozen=True, slots=True)
+class SortieBuild:
+    mission: SortieMission
+    max_deviation: float
+    deviation_time: float
+
+
+def build_sorties(
+    mission: Mission, plan: Plan, fleet: FleetSamples
+) -> tuple[dict[tuple[str, int], SortieBuild], list[Diagnostic]]:
+    """Reduce, itemise and validate every sortie; diagnostics MC502/MC503 (empty if fine)."""
+    exp = mission.export
+    profile = profile_for(exp.firmware)
+    diags: list[Diagnostic] = []
+    tol = exp.path_tolerance
+    if tol < COORDINATE_RESOLUTION:
+        diags.append(
+            Diagnostic(
+                "MC503",
+                f"export.path_tolerance {tol:g} m is finer than mission coordinates can be "
+                f"written ({COORDINATE_RESOLUTION:g} m: 1e-7 degree, millimetre altitudes)",
+                mission.span,
+                f"use a path tolerance of at least {COORDINATE_RESOLUTION:g} m",
+            )
+        )
+        return {}, diags
+    builds: dict[tuple[str, int], SortieBuild] = {}
+    for dp in sorted(plan.drones, key=lambda p: p.drone):
+        samples = fleet.drones[dp.drone]
+        previous = None
+        for sortie in sorted(dp.sorties, key=lambda s: s.index):
+            path = reduce_sortie(
+                fleet.times, samples.pos, sortie, tol, mission.timing.sample_period
+            )
+            start = sortie_start(mission, sortie, previous)
+            sm = build_sortie(mission, sortie, path, profile, start)
+            where = f"drone `{dp.drone}` sortie {sortie.index}"
+            diags.extend(validate_items(file_items(sm, profile), profile, where))
+            dev, t_dev = deviation(sm.flown, fleet.times, samples.pos)
+            if dev > tol + COORDINATE_RESOLUTION:
+                diags.append(
+                    Diagnostic(
+                        "MC503",
+                        f"{where}: the autopilot path is {dev:.3f} m from the trajectory at "
+                        f"t = {t_dev:.2f} s, more than the path tolerance {tol:g} m",
+                        mission.drone(dp.drone).span,
+                        "raise export.path_tolerance",
+                    )
+                )
+            builds[(dp.drone, sortie.index)] = SortieBuild(sm, dev, t_dev)
+            previous = sortie
+    return builds, diags
+
+
+def flown_positions(
+    fleet: FleetSamples, builds: Mapping[tuple[str, int], SortieBuild]
+) -> dict[str, FloatArray]:
+    """Per drone, the trajectory with every sortie replaced by its autopilot path [K, 3]."""
+    t = fleet.times
+    out = {name: s.pos.copy() for name, s in fleet.drones.items()}
+    for (drone, _k), build in sorted(builds.items()):
+        path = build.mission.flown
+        mask = (t >= path.takeoff - 1e-9) & (t <= path.land + 1e-9)
+        out[drone][mask] = path_positions(path, t[mask])
+    return out
+
+
+def check_flown(
+    mission: Mission, times: FloatArray, positions: Mapping[str, FloatArray]
+) -> list[Diagnostic]:
+    """MC501 for every safety finding on the autopilot paths (empty when they are safe)."""
+    out: list[Diagnostic] = []
+    for d in check_safety(mission, times, positions):
+        out.append(
+            Diagnostic(
+                "MC501",
+                f"autopilot path: {d.message}",
+                d.span,
+                "lower export.path_tolerance so the straight legs follow the trajectory "
+                "more closely",
+                notes=(f"found by the safety check as {d.code}", *d.notes),
+            )
+        )
+    return out

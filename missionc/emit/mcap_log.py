@@ -1,0 +1,462 @@
+"""The MCAP log for Foxglove: scene, poses, GPS fixes, drone state, margins and events.
+
+Input: Mission, Plan, Verdict, the fleet's dense samples and the built sorties. Output: the
+bytes of `trajectory.mcap`, JSON messages with JSON Schemas:
+
+- `/scene` (foxglove.SceneUpdate, t = 0): workspace edges, obstacles, towers, wires,
+  targets, stations, homes and each sortie's autopilot path;
+- `/drones/<d>/pose` (foxglove.PoseInFrame, frame `world`, every T_s), `/drones/<d>/location`
+  (foxglove.LocationFix) and `/drones/<d>/state` (missionc.DroneState) every period T;
+- `/robustness` (missionc.Robustness, every T): instantaneous safety margins;
+- `/events` (foxglove.Log): take-off, install, refill, landing, and each clause's worst point.
+
+Log times are nanoseconds of the mission clock (t = 0 at the epoch). Same input, same bytes:
+no compression, fixed library string, canonical JSON, messages sorted by (time, topic), no
+attachment index.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import os
+from collections.abc import Mapping
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from mcap.writer import CompressionType, IndexType, Writer
+from numpy.typing import NDArray
+
+from missionc.emit.autopilot import FleetSamples, SortieBuild
+from missionc.emit.canonical import canonical_json, e7_decimal
+from missionc.emit.geo import to_geodetic
+from missionc.ir.mission import Box, Mission, ObstacleKind
+from missionc.ir.plan import Plan
+from missionc.ir.verdict import Verdict
+from missionc.stl.signals import payload_signal
+
+FloatArray = NDArray[np.float64]
+
+SCHEMA_DIR = Path(__file__).resolve().parents[2] / "schemas"
+LIBRARY = "missionc"
+FRAME = "world"
+
+SCHEMAS = {
+    "foxglove.SceneUpdate": "foxglove/SceneUpdate.json",
+    "foxglove.PoseInFrame": "foxglove/PoseInFrame.json",
+    "foxglove.LocationFix": "foxglove/LocationFix.json",
+    "foxglove.Log": "foxglove/Log.json",
+    "missionc.DroneState": "mcap/missionc.DroneState.schema.json",
+    "missionc.Robustness": "mcap/missionc.Robustness.schema.json",
+}
+
+LOG_INFO = 2
+LOG_WARNING = 3
+
+
+@cache
+def schema_document(name: str) -> dict[str, Any]:
+    """The JSON Schema of a message type, with every `$ref` inlined (as Foxglove reads it)."""
+    raw = json.loads((SCHEMA_DIR / SCHEMAS[name]).read_text(encoding="utf-8"))
+    defs = raw.pop("$defs", {})
+
+    def inline(node: Any) -> Any:
+        if isinstance(node, dict):
+            ref = node.get("$ref")
+            if isinstance(ref, str) and ref.startswith("#/$defs/"):
+                return inline(defs[ref.split("/")[-1]])
+            return {k: inline(v) for k, v in node.items()}
+        if isinstance(node, list):
+            return [inline(v) for v in node]
+        return node
+
+    out: dict[str, Any] = inline(raw)
+    return out
+
+
+def ns(t: float) -> int:
+    return round(t * 1e9)
+
+
+def stamp(t_ns: int) -> dict[str, int]:
+    return {"sec": t_ns // 1_000_000_000, "nsec": t_ns % 1_000_000_000}
+
+
+def _vec(p: Any) -> dict[str, float]:
+    return {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])}
+
+
+def _color(r: float, g: float, b: float, a: float) -> dict[str, float]:
+    return {"r": r, "g": g, "b": b, "a": a}
+
+
+_IDENTITY = {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+
+
+def _cube(box: Box, color: dict[str, float]) -> dict[str, object]:
+    return {
+        "pose": {"position": _vec(box.center), "orientation": _IDENTITY},
+        "size": _vec(box.size),
+        "color": color,
+    }
+
+
+def _entity(eid: str, **prims: object) -> dict[str, object]:
+    return {
+        "timestamp": stamp(0),
+        "frame_id": FRAME,
+        "id": eid,
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": False,
+        "metadata": [],
+        **prims,
+    }
+
+
+def _line(points: Any, color: dict[str, float], kind: int, thickness: float) -> dict[str, object]:
+    return {
+        "type": kind,
+        "pose": {"position": _vec((0, 0, 0)), "orientation": _IDENTITY},
+        "thickness": thickness,
+        "scale_invariant": False,
+        "points": [_vec(p) for p in points],
+        "color": color,
+        "colors": [],
+        "indices": [],
+    }
+
+
+def _box_edges(box: Box) -> list[tuple[float, float, float]]:
+    lo, hi = box.lo, box.hi
+    corners = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    pts: list[tuple[float, float, float]] = []
+    for i, a in enumerate(corners):
+        for b in corners[i + 1 :]:
+            if sum(1 for u, v in zip(a, b, strict=True) if u != v) == 1:
+                pts.extend((a, b))
+    return pts
+
+
+def scene(mission: Mission, builds: Mapping[tuple[str, int], SortieBuild]) -> dict[str, object]:
+    """The static scene (one SceneUpdate at t = 0)."""
+    ents: list[dict[str, object]] = [
+        _entity(
+            "workspace",
+            lines=[_line(_box_edges(mission.workspace), _color(0.6, 0.6, 0.6, 1), 2, 0.05)],
+        )
+    ]
+    obstacle_color = {
+        ObstacleKind.TOWER: _color(0.5, 0.5, 0.5, 0.6),
+        ObstacleKind.WIRE: _color(0.9, 0.5, 0.1, 0.35),
+        ObstacleKind.BOX: _color(0.85, 0.2, 0.2, 0.5),
+    }
+    for o in sorted(mission.obstacles, key=lambda o: o.name):
+        ents.append(_entity(f"obstacle/{o.name}", cubes=[_cube(o.box, obstacle_color[o.kind])]))
+    for t in sorted(mission.targets, key=lambda t: t.name):
+        ents.append(_entity(f"target/{t.name}", cubes=[_cube(t.box, _color(0.1, 0.8, 0.2, 0.5))]))
+    for s in sorted(mission.stations, key=lambda s: s.name):
+        ents.append(_entity(f"station/{s.name}", cubes=[_cube(s.box, _color(0.2, 0.4, 0.9, 0.4))]))
+    for h in sorted(mission.homes, key=lambda h: h.name):
+        ents.append(_entity(f"home/{h.name}", cubes=[_cube(h.box, _color(0.2, 0.8, 0.9, 0.3))]))
+    if mission.powerline is not None:
+        for tw in sorted(mission.powerline.towers, key=lambda t: t.name):
+            bx, by, bz = tw.base
+            fx, fy = tw.footprint
+            box = Box((bx - fx / 2, by - fy / 2, bz), (bx + fx / 2, by + fy / 2, bz + tw.height))
+            ents.append(_entity(f"tower/{tw.name}", cubes=[_cube(box, _color(0.4, 0.4, 0.45, 1))]))
+        for w in sorted(mission.powerline.wires, key=lambda w: w.name):
+            ents.append(
+                _entity(
+                    f"wire/{w.name}", lines=[_line(w.points, _color(0.1, 0.1, 0.1, 1), 0, 0.03)]
+                )
+            )
+    for (drone, k), b in sorted(builds.items()):
+        pts = [n.position for n in b.mission.flown.nodes]
+        ents.append(
+            _entity(
+                f"autopilot/{drone}/sortie-{k}",
+                lines=[_line(pts, _color(0.9, 0.8, 0.1, 1), 0, 0.04)],
+                metadata=[{"key": "items", "value": str(len(b.mission.items))}],
+            )
+        )
+    return {"deletions": [], "entities": ents}
+
+
+def _yaw(vel: FloatArray) -> FloatArray:
+    """Heading from the horizontal velocity, held while hovering (0 before the first move)."""
+    speed = np.hypot(vel[:, 0], vel[:, 1])
+    raw = np.arctan2(vel[:, 1], vel[:, 0])
+    moving = speed > 0.2
+    idx = np.where(moving, np.arange(len(raw)), -1)
+    idx = np.maximum.accumulate(idx)
+    out: FloatArray = np.where(idx >= 0, raw[np.maximum(idx, 0)], 0.0)
+    return out
+
+
+def _box_arrays(boxes: list[Box]) -> tuple[FloatArray, FloatArray]:
+    return (
+        np.asarray([b.lo for b in boxes], dtype=np.float64).reshape(-1, 3),
+        np.asarray([b.hi for b in boxes], dtype=np.float64).reshape(-1, 3),
+    )
+
+
+def _phase_at(mission: Mission, plan: Plan, drone: str, t: float) -> tuple[str, int, str]:
+    """(phase, sortie index or −1, current or next target) of a drone at time t."""
+    plans = [p for p in plan.drones if p.drone == drone]
+    if not plans:
+        return "ground", -1, ""
+    sorties = sorted(plans[0].sorties, key=lambda s: s.index)
+    for i, s in enumerate(sorties):
+        if s.takeoff <= t <= s.land:
+            for v in s.visits:
+                if v.start <= t <= v.end:
+                    return "install", s.index, v.target
+            nxt = next((v.target for v in s.visits if v.start > t), "")
+            return "flight", s.index, nxt
+        if i + 1 < len(sorties) and s.land < t < s.refill_end:
+            return "refill", -1, ""
+    return "ground", -1, ""
+
+
+def _messages(
+    mission: Mission,
+    plan: Plan,
+    verdict: Verdict,
+    fleet: FleetSamples,
+    builds: Mapping[tuple[str, int], SortieBuild],
+) -> list[tuple[int, str, bytes]]:
+    t = fleet.times
+    stride = max(1, mission.timing.samples_per_period)
+    coarse = np.arange(0, len(t), stride)
+    msgs: list[tuple[int, str, bytes]] = [(0, "/scene", canonical_json(scene(mission, builds)))]
+    names = sorted(fleet.drones)
+    obs = sorted(mission.obstacles, key=lambda o: o.name)
+    obs_lo, obs_hi = _box_arrays([o.box for o in obs])
+    ws_lo = np.asarray(mission.workspace.lo)
+    ws_hi = np.asarray(mission.workspace.hi)
+    pos_c = {d: fleet.drones[d].pos[coarse] for d in names}
+
+    ws_margin: dict[str, FloatArray] = {}
+    obs_margin: dict[str, FloatArray | None] = {}
+    obs_near: dict[str, tuple[FloatArray, NDArray[np.int64]] | None] = {}
+    for d in names:
+        p = pos_c[d]
+        ws_margin[d] = np.minimum(np.min(p - ws_lo, axis=1), np.min(ws_hi - p, axis=1))
+        if obs:
+            outside = np.maximum(obs_lo[None] - p[:, None], p[:, None] - obs_hi[None])  # [K,O,3]
+            obs_margin[d] = np.min(np.max(outside, axis=2), axis=1)
+            dist = np.sqrt(np.sum(np.maximum(outside, 0.0) ** 2, axis=2))  # [K, O]
+            obs_near[d] = (np.min(dist, axis=1), np.argmin(dist, axis=1))
+        else:
+            obs_margin[d], obs_near[d] = None, None
+    pair: dict[str, tuple[FloatArray, list[str]]] = {}
+    for d in names:
+        others = [o for o in names if o != d]
+        if others:
+            dists = np.stack([np.linalg.norm(pos_c[d] - pos_c[o], axis=1) for o in others])
+            pair[d] = (dists, others)
+    gamma = mission.safety.separation
+
+    for d in names:
+        s = fleet.drones[d]
+        yaw = _yaw(s.vel)
+        topic = f"/drones/{d}/pose"
+        for k in range(len(t)):
+            tn = ns(float(t[k]))
+            msg = {
+                "timestamp": stamp(tn),
+                "frame_id": FRAME,
+                "pose": {
+                    "position": _vec(s.pos[k]),
+                    "orientation": {
+                        "x": 0.0,
+                        "y": 0.0,
+                        "z": math.sin(yaw[k] / 2),
+                        "w": math.cos(yaw[k] / 2),
+                    },
+                },
+            }
+            msgs.append((tn, topic, canonical_json(msg)))
+        lat, lon, alt = to_geodetic(mission.origin, pos_c[d])
+        payload = payload_signal(mission, plan, d, t[coarse])
+        speed = np.linalg.norm(s.vel[coarse], axis=1)
+        for j, k in enumerate(coarse.tolist()):
+            tk = float(t[k])
+            tn = ns(tk)
+            fix = {
+                "timestamp": stamp(tn),
+                "frame_id": FRAME,
+                "latitude": e7_decimal(int(lat[j])),
+                "longitude": e7_decimal(int(lon[j])),
+                "altitude": float(alt[j]),
+                "position_covariance": [0.0] * 9,
+                "position_covariance_type": 0,
+            }
+            msgs.append((tn, f"/drones/{d}/location", canonical_json(fix)))
+            phase, sortie, target = _phase_at(mission, plan, d, tk)
+            near = obs_near[d]
+            pr = pair.get(d)
+            state = {
+                "timestamp": stamp(tn),
+                "drone": d,
+                "phase": phase,
+                "payload": int(payload[j]),
+                "sortie": sortie,
+                "target": target,
+                "speed": float(speed[j]),
+                "nearest_obstacle": obs[int(near[1][j])].name if near else "",
+                "obstacle_distance": float(near[0][j]) if near else None,
+                "nearest_drone": pr[1][int(np.argmin(pr[0][:, j]))] if pr else "",
+                "drone_distance": float(np.min(pr[0][:, j])) if pr else None,
+            }
+            msgs.append((tn, f"/drones/{d}/state", canonical_json(state)))
+
+    for j, k in enumerate(coarse.tolist()):
+        tn = ns(float(t[k]))
+        ws = min(float(ws_margin[d][j]) for d in names) if names else 0.0
+        om = [float(m[j]) for d in names if (m := obs_margin[d]) is not None]
+        sep = [float(np.min(pair[d][0][:, j])) - gamma for d in names if d in pair]
+        margins = [ws] + ([min(om)] if om else []) + ([min(sep)] if sep else [])
+        rob = {
+            "timestamp": stamp(tn),
+            "workspace": ws,
+            "obstacles": min(om) if om else None,
+            "separation": min(sep) if sep else None,
+            "margin": min(margins),
+            "drones": {
+                d: {
+                    "workspace": float(ws_margin[d][j]),
+                    "obstacles": float(m[j]) if (m := obs_margin[d]) is not None else None,
+                }
+                for d in names
+            },
+        }
+        msgs.append((tn, "/robustness", canonical_json(rob)))
+    msgs.extend(_events(mission, plan, verdict))
+    return msgs
+
+
+def _log(
+    t: float, level: int, message: str, name: str, line: int, file: str
+) -> tuple[int, str, bytes]:
+    tn = ns(t)
+    doc = {
+        "timestamp": stamp(tn),
+        "level": level,
+        "message": message,
+        "name": name,
+        "file": file,
+        "line": line,
+    }
+    return tn, "/events", canonical_json(doc)
+
+
+def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, str, bytes]]:
+    src = os.path.basename(mission.source_file)
+    out: list[tuple[int, str, bytes]] = []
+    for dp in sorted(plan.drones, key=lambda p: p.drone):
+        d = dp.drone
+        line = mission.drone(d).span.line
+        sorties = sorted(dp.sorties, key=lambda s: s.index)
+        for i, s in enumerate(sorties):
+            out.append(
+                _log(
+                    s.takeoff,
+                    LOG_INFO,
+                    f"{d} takes off from {s.start_station} (sortie {s.index})",
+                    d,
+                    line,
+                    src,
+                )
+            )
+            for v in s.visits:
+                tline = mission.target(v.target).span.line
+                out.append(
+                    _log(v.end, LOG_INFO, f"{d} installs a diverter at {v.target}", d, tline, src)
+                )
+            out.append(_log(s.land, LOG_INFO, f"{d} lands at {s.end_station}", d, line, src))
+            if i + 1 < len(sorties):
+                out.append(
+                    _log(
+                        s.land,
+                        LOG_INFO,
+                        f"{d} refills at {s.end_station} until t = {s.refill_end:g} s",
+                        d,
+                        line,
+                        src,
+                    )
+                )
+    for c in sorted(verdict.clauses, key=lambda c: c.name):
+        who = f" ({c.drone})" if c.drone else ""
+        level = LOG_INFO if c.robustness >= verdict.epsilon else LOG_WARNING
+        rob = f"{c.robustness:.4f}" if math.isfinite(c.robustness) else str(c.robustness)
+        t_worst = c.worst_time if math.isfinite(c.worst_time) else 0.0
+        out.append(
+            _log(
+                max(t_worst, 0.0),
+                level,
+                f"clause {c.name}: worst robustness {rob} m here{who}",
+                "verify",
+                0,
+                src,
+            )
+        )
+    return out
+
+
+def write_mcap(
+    mission: Mission,
+    plan: Plan,
+    verdict: Verdict,
+    fleet: FleetSamples,
+    builds: Mapping[tuple[str, int], SortieBuild],
+    *,
+    tool_version: str,
+) -> bytes:
+    """The bytes of `trajectory.mcap`."""
+    msgs = _messages(mission, plan, verdict, fleet, builds)
+    msgs.sort()
+    topics: dict[str, str] = {
+        "/scene": "foxglove.SceneUpdate",
+        "/robustness": "missionc.Robustness",
+    }
+    topics["/events"] = "foxglove.Log"
+    for d in sorted(fleet.drones):
+        topics[f"/drones/{d}/pose"] = "foxglove.PoseInFrame"
+        topics[f"/drones/{d}/location"] = "foxglove.LocationFix"
+        topics[f"/drones/{d}/state"] = "missionc.DroneState"
+    buf = io.BytesIO()
+    writer = Writer(
+        buf,
+        compression=CompressionType.NONE,
+        index_types=IndexType.CHUNK | IndexType.MESSAGE | IndexType.METADATA,
+    )
+    writer.start(profile="", library=LIBRARY)
+    schema_ids = {
+        name: writer.register_schema(name, "jsonschema", canonical_json(schema_document(name)))
+        for name in sorted(set(topics.values()))
+    }
+    channels = {
+        topic: writer.register_channel(topic, "json", schema_ids[topics[topic]])
+        for topic in sorted(topics)
+    }
+    seq = dict.fromkeys(channels, 0)
+    for tn, topic, data in msgs:
+        writer.add_message(
+            channels[topic], log_time=tn, data=data, publish_time=tn, sequence=seq[topic]
+        )
+        seq[topic] += 1
+    writer.add_metadata(
+        "missionc",
+        {
+            "mission": mission.name,
+            "source_sha256": mission.source_sha256,
+            "tool_version": tool_version,
+            "clock": "mission time; t = 0 at the epoch",
+        },
+    )
+    writer.finish()  # type: ignore[no-untyped-call]
+    return buf.getvalue()

@@ -1,0 +1,68 @@
+"""QGroundControl `.plan` files (JSON).
+
+Input: a `SortieMission`, the Mission's export options and the firmware profile. Output:
+canonical JSON bytes: `{fileType: "Plan", version: 1, groundStation: "missionc", mission:
+{version: 2, firmwareType, vehicleType: 2, cruiseSpeed, hoverSpeed, plannedHomePosition,
+items}, geoFence: {version: 2, polygons: [], circles: []}, rallyPoints: {version: 2,
+points: []}}`. Items are `SimpleItem`s; positioned items carry `Altitude`, `AltitudeMode`
+(1 relative to home, 2 AMSL) and `AMSLAltAboveTerrain: null` as QGroundControl writes them.
+The home position is `plannedHomePosition`, never an item.
+"""
+
+from __future__ import annotations
+
+from missionc.emit.canonical import canonical_json, e7_decimal
+from missionc.emit.firmware import FirmwareProfile
+from missionc.emit.items import Frame, MissionItem
+from missionc.emit.sortie_items import SortieMission
+from missionc.ir.mission import Export
+
+VEHICLE_TYPE_QUADROTOR = 2
+ALTITUDE_MODE = {int(Frame.GLOBAL_RELATIVE_ALT): 1, int(Frame.GLOBAL): 2}
+
+
+def _item(seq: int, item: MissionItem) -> dict[str, object]:
+    out: dict[str, object] = {
+        "autoContinue": item.autocontinue,
+        "command": item.command,
+        "doJumpId": seq,
+        "frame": item.frame,
+        "type": "SimpleItem",
+    }
+    if item.has_position:
+        out["params"] = [*item.params, e7_decimal(item.lat_e7), e7_decimal(item.lon_e7), item.alt]
+        out["AMSLAltAboveTerrain"] = None
+        out["Altitude"] = item.alt
+        out["AltitudeMode"] = ALTITUDE_MODE.get(item.frame, 1)
+    else:
+        out["params"] = [*item.params, 0.0, 0.0, 0.0]
+    return out
+
+
+def plan_document(sm: SortieMission, export: Export, profile: FirmwareProfile) -> dict[str, object]:
+    """The `.plan` document as a JSON-ready dict."""
+    return {
+        "fileType": "Plan",
+        "version": 1,
+        "groundStation": "missionc",
+        "mission": {
+            "version": 2,
+            "firmwareType": profile.qgc_firmware_type,
+            "vehicleType": VEHICLE_TYPE_QUADROTOR,
+            "cruiseSpeed": export.cruise_speed,
+            "hoverSpeed": export.cruise_speed,
+            "plannedHomePosition": [
+                e7_decimal(sm.home_lat_e7),
+                e7_decimal(sm.home_lon_e7),
+                sm.home_alt_amsl,
+            ],
+            "items": [_item(i + 1, it) for i, it in enumerate(sm.items)],
+        },
+        "geoFence": {"version": 2, "polygons": [], "circles": []},
+        "rallyPoints": {"version": 2, "points": []},
+    }
+
+
+def write_plan(sm: SortieMission, export: Export, profile: FirmwareProfile) -> bytes:
+    """The `.plan` file of one sortie (indented canonical JSON)."""
+    return canonical_json(plan_document(sm, export, profile), indent=2)

@@ -1,0 +1,173 @@
+"""One sortie's autopilot path → the MAVLink mission items both file formats carry.
+
+Input: the Mission (origin, export options, spans), the `Sortie`, its reduced `SortiePath`
+and the firmware profile. Output: a `SortieMission`: home position, the items in order
+(without ArduPilot's home row, which the writers add) and the path as the vehicle will fly
+it, i.e. through the transmitted (quantised) coordinates.
+
+Item order: [NAV_DELAY until the planned take-off], NAV_TAKEOFF above the pad, then per
+waypoint [DO_CHANGE_SPEED when the leg speed changes] NAV_WAYPOINT (param1 = hold), with a
+DO_GRIPPER release after each target hold, and NAV_LAND at the landing spot.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from missionc.emit.firmware import FirmwareProfile
+from missionc.emit.geo import to_enu, to_geodetic
+from missionc.emit.items import (
+    GRIPPER_RELEASE,
+    SPEED_TYPE_GROUND,
+    Cmd,
+    Frame,
+    MissionItem,
+)
+from missionc.emit.waypoints import NodeKind, SortiePath, with_positions
+from missionc.ir.mission import AltitudeMode, Mission
+from missionc.ir.plan import Sortie
+
+SPEED_DECIMALS = 2
+HOLD_DECIMALS = 2
+ALT_DECIMALS = 3
+
+
+@dataclass(frozen=True, slots=True)
+class SortieMission:
+    """Everything a mission file of one sortie holds."""
+
+    drone: str
+    sortie: int
+    home_lat_e7: int
+    home_lon_e7: int
+    home_alt_amsl: float
+    items: tuple[MissionItem, ...]
+    flown: SortiePath
+    start_time: float
+
+    @property
+    def waypoint_count(self) -> int:
+        return sum(1 for it in self.items if it.command == Cmd.NAV_WAYPOINT)
+
+
+def sortie_start(mission: Mission, sortie: Sortie, previous: Sortie | None) -> float:
+    """Mission time at which the sortie's mission is started: 0 for the first sortie of a
+    drone, the end of the refill before it otherwise."""
+    del mission
+    return previous.refill_end if previous is not None else 0.0
+
+
+def build_sortie(
+    mission: Mission,
+    sortie: Sortie,
+    path: SortiePath,
+    profile: FirmwareProfile,
+    start_time: float,
+) -> SortieMission:
+    """Mission items of one sortie and the path through the coordinates they transmit."""
+    exp = mission.export
+    enu = np.asarray([n.position for n in path.nodes], dtype=np.float64)
+    lat_e7, lon_e7, amsl = to_geodetic(mission.origin, enu)
+    amsl = np.round(amsl, ALT_DECIMALS)
+    flown = with_positions(path, to_enu(mission.origin, lat_e7, lon_e7, amsl))
+    home_amsl = float(amsl[0])
+    relative = exp.altitude_mode is AltitudeMode.RELATIVE
+    nav_frame = Frame.GLOBAL_RELATIVE_ALT if relative else Frame.GLOBAL
+
+    drone_span = mission.drone(sortie.drone).span
+
+    def alt(i: int) -> float:
+        value = float(amsl[i]) - home_amsl if relative else float(amsl[i])
+        return round(value, ALT_DECIMALS) + 0.0
+
+    def nav(cmd: Cmd, i: int, p1: float, what: str, target: str | None = None) -> MissionItem:
+        span = mission.target(target).span if target else drone_span
+        return MissionItem(
+            int(cmd),
+            int(nav_frame),
+            (p1, 0.0, 0.0, 0.0),
+            int(lat_e7[i]),
+            int(lon_e7[i]),
+            alt(i),
+            what=what,
+            span=span,
+        )
+
+    items: list[MissionItem] = []
+    delay = round(sortie.takeoff - start_time, HOLD_DECIMALS)
+    if exp.nav_delay and delay > 0:
+        items.append(
+            MissionItem(
+                int(Cmd.NAV_DELAY),
+                int(Frame.MISSION),
+                (delay, -1.0, -1.0, -1.0),
+                what=f"wait for take-off at t = {sortie.takeoff:g} s",
+                span=drone_span,
+            )
+        )
+    nodes = flown.nodes
+    items.append(nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"))
+    speeds = flown.leg_speeds()
+    speed_now: float | None = None
+    for i in range(2, len(nodes)):
+        node = nodes[i]
+        if node.kind is NodeKind.LAND:
+            items.append(nav(Cmd.NAV_LAND, i, 0.0, f"land at {sortie.end_station}"))
+            break
+        speed = round(max(speeds[i - 2], 0.0), SPEED_DECIMALS)
+        if speed > 0 and speed != speed_now:
+            items.append(
+                MissionItem(
+                    int(Cmd.DO_CHANGE_SPEED),
+                    int(Frame.MISSION),
+                    (SPEED_TYPE_GROUND, speed, -1.0, 0.0),
+                    what=f"speed {speed:g} m/s",
+                    span=drone_span,
+                )
+            )
+            speed_now = speed
+        hold = round(node.hold, HOLD_DECIMALS)
+        if node.kind is NodeKind.HOLD:
+            items.append(nav(Cmd.NAV_WAYPOINT, i, hold, f"hold at {node.target}", node.target))
+            items.append(
+                MissionItem(
+                    int(Cmd.DO_GRIPPER),
+                    int(Frame.MISSION),
+                    (1.0, GRIPPER_RELEASE, 0.0, 0.0),
+                    what=f"release a diverter at {node.target}",
+                    span=mission.target(node.target).span if node.target else drone_span,
+                )
+            )
+        else:
+            what = "above the landing spot" if node.kind is NodeKind.PRELAND else "waypoint"
+            items.append(nav(Cmd.NAV_WAYPOINT, i, hold, what))
+    return SortieMission(
+        drone=sortie.drone,
+        sortie=sortie.index,
+        home_lat_e7=int(lat_e7[0]),
+        home_lon_e7=int(lon_e7[0]),
+        home_alt_amsl=home_amsl,
+        items=tuple(items),
+        flown=flown,
+        start_time=start_time,
+    )
+
+
+def home_item(sm: SortieMission) -> MissionItem:
+    """ArduPilot's row 0: the home position (AMSL); the vehicle overwrites it on arming."""
+    return MissionItem(
+        int(Cmd.NAV_WAYPOINT),
+        int(Frame.GLOBAL),
+        (0.0, 0.0, 0.0, 0.0),
+        sm.home_lat_e7,
+        sm.home_lon_e7,
+        sm.home_alt_amsl,
+        what="home",
+    )
+
+
+def file_items(sm: SortieMission, profile: FirmwareProfile) -> tuple[MissionItem, ...]:
+    """The rows of the waypoint file and of the upload: home first on ArduPilot."""
+    return ((home_item(sm),) if profile.home_row else ()) + sm.items

@@ -1,0 +1,239 @@
+"""Waypoint reduction and the path the autopilot will actually fly.
+
+Input: a drone's dense samples (times [K], positions [K, 3]) and one `Sortie` of the plan.
+Output: a `SortiePath`: the kept waypoints (take-off climb, cruise waypoints, holds at the
+targets, the point above the landing spot, landing), each with its arrival time from the
+plan and a hold time.
+
+The autopilot model: it climbs vertically from the pad to the take-off altitude, flies
+straight legs at constant speed between consecutive waypoints (arriving at the planned
+time), waits `hold` seconds at a waypoint, flies level to above the landing spot and
+descends vertically. A leg slower than `MIN_LEG_SPEED` is flown at that speed after a wait
+at its start. Waypoints are chosen by a Douglas–Peucker split on the space-time curve: a
+leg is split at the sample farthest (at equal times) from the model until every sample
+between take-off climb and landing descent is within the tolerance.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.ir.mission import Vec3
+from missionc.ir.plan import Sortie
+
+FloatArray = NDArray[np.float64]
+
+MIN_LEG_SPEED = 0.1
+"""m/s: slowest leg speed an autopilot is asked for (ArduPilot's WPNAV_SPEED minimum)."""
+MIN_TAKEOFF_CLIMB = 0.5
+"""m: the take-off item climbs at least this much above the pad."""
+
+
+class NodeKind(enum.Enum):
+    PAD = "pad"
+    TAKEOFF = "takeoff"
+    WAYPOINT = "waypoint"
+    HOLD = "hold"
+    PRELAND = "preland"
+    LAND = "land"
+
+
+@dataclass(frozen=True, slots=True)
+class PathNode:
+    """A point of the autopilot path: reached at `time`, left at `time + hold`."""
+
+    time: float
+    position: Vec3
+    kind: NodeKind
+    hold: float = 0.0
+    target: str | None = None
+
+    @property
+    def depart(self) -> float:
+        return self.time + self.hold
+
+
+@dataclass(frozen=True, slots=True)
+class SortiePath:
+    """The autopilot path of one sortie; `nodes[0]` is the pad at take-off time."""
+
+    drone: str
+    sortie: int
+    nodes: tuple[PathNode, ...]
+
+    @property
+    def takeoff(self) -> float:
+        return self.nodes[0].time
+
+    @property
+    def land(self) -> float:
+        return self.nodes[-1].time
+
+    def leg_speeds(self) -> tuple[float, ...]:
+        """Ground speed of the leg into each node after the take-off climb (nodes[2:])."""
+        out = []
+        for a, b in zip(self.nodes[1:], self.nodes[2:], strict=False):
+            length = float(np.linalg.norm(np.subtract(b.position, a.position)))
+            dt = b.time - a.depart
+            out.append(length / dt if dt > 0 else 0.0)
+        return tuple(out)
+
+
+def _leg(t0: float, p0: FloatArray, t1: float, p1: FloatArray, t: FloatArray) -> FloatArray:
+    """Positions [K, 3] at times t in [t0, t1] on one leg (constant speed, slow-leg rule)."""
+    length = float(np.linalg.norm(p1 - p0))
+    dt = t1 - t0
+    if dt <= 0.0:
+        return np.repeat(p1[None, :], t.shape[0], axis=0)
+    start = t0
+    if length / dt < MIN_LEG_SPEED:
+        start = t1 - length / MIN_LEG_SPEED
+    s = np.clip((t - start) / max(t1 - start, 1e-12), 0.0, 1.0)
+    return p0[None, :] + s[:, None] * (p1 - p0)[None, :]
+
+
+def _split(
+    t: FloatArray, pos: FloatArray, a: int, pa: FloatArray, b: int, pb: FloatArray, tol: float
+) -> list[tuple[int, FloatArray]]:
+    """Douglas–Peucker on the space-time curve between samples a and b (kept end points)."""
+    kept: list[tuple[int, FloatArray]] = []
+    stack = [(a, pa, b, pb)]
+    while stack:
+        i, pi, j, pj = stack.pop()
+        if j - i < 2:
+            continue
+        model = _leg(float(t[i]), pi, float(t[j]), pj, t[i : j + 1])
+        err = np.linalg.norm(pos[i : j + 1] - model, axis=1)
+        k = int(np.argmax(err[1:-1])) + 1
+        if err[k] <= tol:
+            continue
+        k += i
+        kept.append((k, pos[k]))
+        stack.append((i, pi, k, pos[k]))
+        stack.append((k, pos[k], j, pj))
+    kept.sort(key=lambda kp: kp[0])
+    return kept
+
+
+def _index(time: float, sample_period: float) -> int:
+    return round(time / sample_period)
+
+
+def reduce_sortie(
+    times: FloatArray, positions: FloatArray, sortie: Sortie, tol: float, sample_period: float
+) -> SortiePath:
+    """The kept waypoints of one sortie (see the module docstring for the model).
+
+    `times`, `positions`: the drone's dense samples over the whole horizon at `sample_period`.
+    """
+    pos = np.asarray(positions, dtype=np.float64)
+    i0 = _index(sortie.takeoff, sample_period)
+    i_land = _index(sortie.land, sample_period)
+    if not 0 <= i0 < i_land < len(times):
+        raise ValueError(f"sortie {sortie.drone}#{sortie.index} lies outside the trajectory")
+    holds = [
+        (_index(v.start, sample_period), _index(v.end, sample_period), v) for v in sortie.visits
+    ]
+    first = holds[0][0] if holds else i_land
+    last = holds[-1][1] if holds else i0
+    pad = pos[i0]
+    land = pos[i_land]
+
+    # Take-off: vertical climb while the trajectory stays above the pad.
+    horiz = np.linalg.norm(pos[i0 : first + 1, :2] - pad[None, :2], axis=1)
+    off = np.nonzero(horiz > tol)[0]
+    c = i0 + (int(off[0]) - 1 if off.size else first - i0)
+    if pos[c, 2] - pad[2] < MIN_TAKEOFF_CLIMB:
+        high = np.nonzero(pos[i0 : first + 1, 2] - pad[2] >= MIN_TAKEOFF_CLIMB)[0]
+        c = i0 + int(high[0]) if high.size else c
+    c = min(max(c, i0 + 1), max(first - 1, i0 + 1))
+    climb = np.array([pad[0], pad[1], max(pos[c, 2], pad[2] + MIN_TAKEOFF_CLIMB)])
+
+    # Landing: level flight to above the landing spot, then a vertical descent.
+    after = last if holds else c
+    back = np.linalg.norm(pos[last : i_land + 1, :2] - land[None, :2], axis=1)
+    off_b = np.nonzero(back > tol)[0]
+    j = last + (int(off_b[-1]) + 1 if off_b.size else 0)
+    j = min(max(j, after + 1), i_land - 1)
+    preland = np.array([land[0], land[1], pos[j, 2]])
+
+    nodes: list[PathNode] = [PathNode(float(times[i0]), _vec(pad), NodeKind.PAD)]
+    nodes.append(PathNode(float(times[c]), _vec(climb), NodeKind.TAKEOFF))
+    cur_i, cur_p = c, climb
+    for hs, he, visit in holds:
+        for k, p in _split(times, pos, cur_i, cur_p, hs, pos[hs], tol):
+            nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
+        nodes.append(
+            PathNode(
+                float(times[hs]),
+                _vec(pos[hs]),
+                NodeKind.HOLD,
+                hold=float(times[he] - times[hs]),
+                target=visit.target,
+            )
+        )
+        cur_i, cur_p = he, pos[hs]
+    if j > after:
+        for k, p in _split(times, pos, cur_i, cur_p, j, preland, tol):
+            nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
+        nodes.append(PathNode(float(times[j]), _vec(preland), NodeKind.PRELAND))
+    nodes.append(PathNode(float(times[i_land]), _vec(land), NodeKind.LAND))
+    return SortiePath(sortie.drone, sortie.index, tuple(_slow_leg_holds(nodes)))
+
+
+def _vec(p: FloatArray) -> Vec3:
+    return (float(p[0]), float(p[1]), float(p[2]))
+
+
+def _slow_leg_holds(nodes: list[PathNode]) -> list[PathNode]:
+    """Turn the slow-leg rule into explicit holds: wait at a leg's start, then fly."""
+    out = list(nodes)
+    for i in range(1, len(out) - 1):
+        a, b = out[i], out[i + 1]
+        length = float(np.linalg.norm(np.subtract(b.position, a.position)))
+        dt = b.time - a.depart
+        if dt > 0 and length / dt < MIN_LEG_SPEED:
+            out[i] = replace(a, hold=a.hold + dt - length / MIN_LEG_SPEED)
+    return out
+
+
+def with_positions(path: SortiePath, positions: FloatArray) -> SortiePath:
+    """The same path through other node positions (e.g. the transmitted, quantised ones)."""
+    nodes = tuple(replace(n, position=_vec(p)) for n, p in zip(path.nodes, positions, strict=True))
+    return SortiePath(path.drone, path.sortie, tuple(_slow_leg_holds(list(nodes))))
+
+
+def path_positions(path: SortiePath, times: FloatArray) -> FloatArray:
+    """Positions [K, 3] of the autopilot model at `times` (clamped to the sortie)."""
+    t_pts: list[float] = []
+    p_pts: list[Vec3] = []
+    for n in path.nodes:
+        t_pts.append(n.time)
+        p_pts.append(n.position)
+        if n.hold > 0:
+            t_pts.append(n.depart)
+            p_pts.append(n.position)
+    tp = np.asarray(t_pts)
+    pp = np.asarray(p_pts)
+    # Make the breakpoints strictly increasing for interpolation (zero-time steps collapse).
+    keep = np.concatenate((np.diff(tp) > 1e-12, [True]))
+    tp, pp = tp[keep], pp[keep]
+    t = np.asarray(times, dtype=np.float64)
+    return np.column_stack([np.interp(t, tp, pp[:, a]) for a in range(3)])
+
+
+def deviation(path: SortiePath, times: FloatArray, positions: FloatArray) -> tuple[float, float]:
+    """Largest distance between the model and the trajectory over the cruise part (from the
+    end of the take-off climb to the start of the landing descent), and when it occurs."""
+    t0 = path.nodes[1].time
+    t1 = next(n.time for n in path.nodes if n.kind in (NodeKind.PRELAND, NodeKind.LAND))
+    mask = (times >= t0 - 1e-9) & (times <= t1 + 1e-9)
+    if not mask.any():
+        return 0.0, t0
+    err = np.linalg.norm(path_positions(path, times[mask]) - positions[mask], axis=1)
+    k = int(np.argmax(err))
+    return float(err[k]), float(times[mask][k])

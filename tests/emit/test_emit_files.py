@@ -1,0 +1,177 @@
+"""Mission files: pymavlink's loader, the QGroundControl layout, firmware profiles."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import emit_scenario as S
+import numpy as np
+import pytest
+from pymavlink import mavwp
+
+from missionc.diagnostics import MissionError
+from missionc.emit import emit_artefacts
+from missionc.emit.autopilot import build_sorties, sample_fleet
+from missionc.emit.firmware import ARDUPILOT, PX4, validate_items
+from missionc.emit.items import Cmd, Frame, MissionItem
+from missionc.emit.sortie_items import file_items
+from missionc.ir.mission import AltitudeMode, Firmware
+
+
+def _rows(data: bytes) -> list[list[str]]:
+    lines = data.decode("ascii").split("\n")
+    assert lines[0] == "QGC WPL 110" and lines[-1] == ""
+    return [ln.split("\t") for ln in lines[1:-1]]
+
+
+@pytest.mark.parametrize("firmware", [Firmware.ARDUPILOT, Firmware.PX4])
+def test_waypoint_files_load_in_pymavlink(tmp_path: Path, firmware: Firmware) -> None:
+    m, p, t, v = S.build(firmware=firmware)
+    out = emit_artefacts(m, p, t, v, tool_version="0.1.0")
+    fleet = sample_fleet(m, t)
+    builds, diags = build_sorties(m, p, fleet)
+    assert diags == []
+    profile = ARDUPILOT if firmware is Firmware.ARDUPILOT else PX4
+    names = sorted(k for k in out if k.endswith(".waypoints"))
+    assert names == ["d1/sortie-0.waypoints", "d1/sortie-1.waypoints", "d2/sortie-0.waypoints"]
+    for name in names:
+        data = out[name]
+        assert b"\r" not in data
+        f = tmp_path / name.replace("/", "_")
+        f.write_bytes(data)
+        loader = mavwp.MAVWPLoader()
+        n = loader.load(str(f))
+        drone, k = name.split("/")[0], int(name.split("-")[1].split(".")[0])
+        expected = file_items(builds[(drone, k)].mission, profile)
+        assert n == loader.count() == len(expected)
+        for i, item in enumerate(expected):
+            w = loader.wp(i)
+            assert (w.seq, w.command, w.frame) == (i, item.command, item.frame)
+            if item.has_position:
+                assert round(w.x * 1e7) == item.lat_e7 and round(w.y * 1e7) == item.lon_e7
+                assert w.z == pytest.approx(item.alt, abs=1e-3)
+        rows = _rows(data)
+        assert all(len(r) == 12 for r in rows)
+        assert [int(r[0]) for r in rows] == list(range(len(rows)))
+        commands = [int(r[3]) for r in rows]
+        if firmware is Firmware.ARDUPILOT:
+            assert commands[0] == Cmd.NAV_WAYPOINT and int(rows[0][2]) == Frame.GLOBAL
+            commands = commands[1:]
+        # NAV_DELAY (if any) and NAV_TAKEOFF first, NAV_LAND last, one release per target.
+        first = 1 if commands[0] == Cmd.NAV_DELAY else 0
+        assert commands[first] == Cmd.NAV_TAKEOFF and commands[-1] == Cmd.NAV_LAND
+        sortie = next(s for dp in p.drones for s in dp.sorties if (s.drone, s.index) == (drone, k))
+        assert commands.count(Cmd.DO_GRIPPER) == len(sortie.visits)
+
+
+def test_nav_delay_keeps_plan_timing() -> None:
+    m, p, t, _v = S.build()
+    builds, _ = build_sorties(m, p, sample_fleet(m, t))
+    first = builds[("d1", 0)].mission.items[0]
+    assert first.command == Cmd.NAV_DELAY and first.params[0] == pytest.approx(2.0)
+    second = builds[("d1", 1)].mission.items[0]  # started when the refill ends (t = 39)
+    assert second.command == Cmd.NAV_DELAY and second.params[0] == pytest.approx(1.0)
+    assert builds[("d2", 0)].mission.items[0].command == Cmd.NAV_TAKEOFF  # take-off at t = 0
+    m2, *_ = S.build(nav_delay=False)
+    builds2, _ = build_sorties(m2, p, sample_fleet(m2, t))
+    assert all(it.command != Cmd.NAV_DELAY for b in builds2.values() for it in b.mission.items)
+
+
+def test_holds_and_releases_at_every_target() -> None:
+    m, p, t, _v = S.build()
+    builds, _ = build_sorties(m, p, sample_fleet(m, t))
+    for dp in p.drones:
+        for s in dp.sorties:
+            items = builds[(s.drone, s.index)].mission.items
+            holds = [
+                (i, it)
+                for i, it in enumerate(items)
+                if it.command == Cmd.NAV_WAYPOINT and it.params[0] > 0
+            ]
+            assert [it.what for _, it in holds] == [f"hold at {x.target}" for x in s.visits]
+            for (i, it), visit in zip(holds, s.visits, strict=True):
+                assert it.params[0] == pytest.approx(visit.end - visit.start)
+                release = items[i + 1]
+                assert release.command == Cmd.DO_GRIPPER and release.params[1] == 0.0
+                assert it.span == m.target(visit.target).span
+
+
+def test_plan_file_layout() -> None:
+    m, p, t, v = S.build(firmware=Firmware.PX4, altitude_mode=AltitudeMode.AMSL)
+    out = emit_artefacts(m, p, t, v, tool_version="0.1.0")
+    doc = json.loads(out["d2/sortie-0.plan"])
+    assert doc["fileType"] == "Plan" and doc["version"] == 1 and doc["groundStation"] == "missionc"
+    assert doc["geoFence"] == {"version": 2, "polygons": [], "circles": []}
+    assert doc["rallyPoints"] == {"version": 2, "points": []}
+    mis = doc["mission"]
+    assert (mis["version"], mis["firmwareType"], mis["vehicleType"]) == (2, 12, 2)
+    assert mis["cruiseSpeed"] == 1.5 and mis["hoverSpeed"] == 1.5
+    home = mis["plannedHomePosition"]
+    assert home[2] == pytest.approx(20.5)  # pad at z = 0.5 above the origin at 20 m AMSL
+    wpl = _rows(out["d2/sortie-0.waypoints"])
+    assert len(mis["items"]) == len(wpl)  # PX4: no home row in either file
+    for seq, (item, row) in enumerate(zip(mis["items"], wpl, strict=True)):
+        assert item["type"] == "SimpleItem" and item["autoContinue"] is True
+        assert item["doJumpId"] == seq + 1 and len(item["params"]) == 7
+        assert (item["command"], item["frame"]) == (int(row[3]), int(row[2]))
+        if item["frame"] == Frame.GLOBAL:
+            assert item["AltitudeMode"] == 2 and item["AMSLAltAboveTerrain"] is None
+            assert item["Altitude"] == pytest.approx(float(row[10]))
+            assert f"{item['params'][4]:.7f}" == row[8]
+        else:
+            assert item["frame"] == Frame.MISSION and "Altitude" not in item
+    # AMSL altitudes: the hold above t3 is at z = 11.2 → 31.2 m.
+    hold = next(it for it in mis["items"] if it["command"] == 16 and it["params"][0] == 3.0)
+    assert hold["params"][6] == pytest.approx(31.2, abs=0.01)
+
+
+def test_px4_rejects_what_it_does_not_fly() -> None:
+    bad = [
+        MissionItem(int(Cmd.DO_SET_SERVO), int(Frame.MISSION), (9.0, 1500.0, 0.0, 0.0)),
+        MissionItem(int(Cmd.NAV_PAYLOAD_PLACE), 3, (0, 0, 0, 0), 374100000, -60020000, 10.0),
+        MissionItem(int(Cmd.NAV_WAYPOINT), int(Frame.GLOBAL_TERRAIN_ALT), (0, 0, 0, 0), 1, 1, 5.0),
+        MissionItem(int(Cmd.NAV_RETURN_TO_LAUNCH), 3, (0, 0, 0, 0)),
+    ]
+    diags = validate_items(bad, PX4, "test")
+    assert [d.code for d in diags] == ["MC502"] * 4
+    assert "DO_SET_ACTUATOR" in (diags[0].hint or "")
+    assert validate_items(bad, ARDUPILOT, "test") == []
+    ok = [MissionItem(int(Cmd.NAV_RETURN_TO_LAUNCH), int(Frame.MISSION), (0, 0, 0, 0))]
+    assert validate_items(ok, PX4, "test") == []
+    nan = [MissionItem(int(Cmd.NAV_WAYPOINT), 3, (float("nan"), 0, 0, 0), 1, 1, 5.0)]
+    assert [d.code for d in validate_items(nan, ARDUPILOT, "test")] == ["MC502"]
+
+
+def test_generated_items_pass_both_profiles() -> None:
+    for fw, profile in ((Firmware.ARDUPILOT, ARDUPILOT), (Firmware.PX4, PX4)):
+        m, p, t, _v = S.build(firmware=fw)
+        builds, diags = build_sorties(m, p, sample_fleet(m, t))
+        assert diags == []
+        for b in builds.values():
+            assert validate_items(file_items(b.mission, profile), profile, "x") == []
+
+
+def test_tolerance_below_coordinate_resolution_is_mc503() -> None:
+    m, p, t, v = S.build(tolerance=0.001)
+    with pytest.raises(MissionError) as err:
+        emit_artefacts(m, p, t, v, tool_version="0.1.0")
+    assert [d.code for d in err.value.diagnostics] == ["MC503"]
+
+
+def test_too_many_items_for_the_firmware_is_mc503() -> None:
+    many = [MissionItem(int(Cmd.NAV_WAYPOINT), 3, (0, 0, 0, 0), 1, 1, 5.0)] * 700
+    assert [d.code for d in validate_items(many, ARDUPILOT, "x")] == ["MC503"]  # 701 with home
+    assert validate_items(many, PX4, "x") == []
+
+
+def test_relative_altitudes_are_above_the_pad() -> None:
+    m, p, t, _v = S.build()
+    builds, _ = build_sorties(m, p, sample_fleet(m, t))
+    items = builds[("d1", 0)].mission.items
+    takeoff = next(it for it in items if it.command == Cmd.NAV_TAKEOFF)
+    assert takeoff.frame == Frame.GLOBAL_RELATIVE_ALT
+    assert takeoff.alt == pytest.approx(11.2 - 0.5, abs=0.01)
+    land = items[-1]
+    assert land.command == Cmd.NAV_LAND and abs(land.alt) < 0.01
+    assert np.isclose(builds[("d1", 0)].mission.home_alt_amsl, 20.5)
