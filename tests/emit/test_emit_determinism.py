@@ -1,0 +1,62 @@
+"""Same input → same bytes, in separate processes (hash seeds differ)."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import emit_scenario as S
+
+from missionc.emit import emit_artefacts
+from missionc.emit.canonical import canonical_json, fmt_e7, fmt_fixed, fmt_float
+
+HERE = Path(__file__).resolve().parent
+
+SCRIPT = """
+import hashlib, sys
+sys.path.insert(0, {here!r})
+import emit_scenario as S
+from missionc.emit import emit_artefacts
+from missionc.ir.mission import Firmware
+m, p, t, v = S.build(firmware=Firmware.{fw})
+out = emit_artefacts(m, p, t, v, tool_version="0.1.0")
+for k in sorted(out):
+    print(k, hashlib.sha256(out[k]).hexdigest())
+"""
+
+
+def _run(fw: str, seed: str) -> str:
+    env = {**os.environ, "PYTHONHASHSEED": seed}
+    code = SCRIPT.format(here=str(HERE), fw=fw)
+    res = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    return res.stdout
+
+
+def test_same_bytes_in_separate_processes() -> None:
+    for fw in ("ARDUPILOT", "PX4"):
+        a, b = _run(fw, "1"), _run(fw, "4242")
+        assert a == b and a.count("\n") == 10
+    m, p, t, v = S.build()
+    here = emit_artefacts(m, p, t, v, tool_version="0.1.0")
+    lines = [f"{k} {hashlib.sha256(here[k]).hexdigest()}" for k in sorted(here)]
+    assert _run("ARDUPILOT", "7") == "\n".join(lines) + "\n"
+
+
+def test_canonical_number_forms() -> None:
+    assert fmt_float(2.0) == "2.0" and fmt_float(-0.0) == "0.0" and fmt_float(1e-9) == "0.0"
+    assert fmt_float(-0.125) == "-0.125" and fmt_float(1 / 3) == "0.333333"
+    assert fmt_fixed(-1e-9, 3) == "0.000" and fmt_fixed(2.5, 3) == "2.500"
+    assert fmt_e7(-60020000) == "-6.0020000" and fmt_e7(374100001) == "37.4100001"
+    assert fmt_e7(-5) == "-0.0000005"
+    assert canonical_json({"b": 1, "a": [1.5, None, True]}) == b'{"a":[1.5,null,true],"b":1}'
+    try:
+        canonical_json(float("nan"))
+    except ValueError:
+        pass
+    else:
+        raise AssertionError("NaN must be refused")

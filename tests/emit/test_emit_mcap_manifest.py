@@ -1,0 +1,132 @@
+"""The MCAP log (CRC-checked reader, every message against its schema) and the manifest."""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+from collections import Counter
+from pathlib import Path
+
+import emit_scenario as S
+import jsonschema
+import pytest
+from mcap.reader import make_reader
+
+from missionc.emit import emit_artefacts
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="module")
+def artefacts() -> dict[str, bytes]:
+    m, p, t, v = S.build()
+    return emit_artefacts(m, p, t, v, tool_version="0.1.0")
+
+
+def test_mcap_reads_with_crcs_and_messages_match_their_schemas(
+    artefacts: dict[str, bytes],
+) -> None:
+    reader = make_reader(io.BytesIO(artefacts["trajectory.mcap"]), validate_crcs=True)
+    header = reader.get_header()
+    assert header.library == "missionc"
+    summary = reader.get_summary()
+    assert summary is not None and not summary.attachment_indexes
+    validators: dict[int, jsonschema.protocols.Validator] = {}
+    topics: Counter[str] = Counter()
+    last = (-1, "")
+    events: list[str] = []
+    for schema, channel, message in reader.iter_messages(log_time_order=False):
+        assert schema is not None and schema.encoding == "jsonschema"
+        assert channel.message_encoding == "json"
+        if schema.id not in validators:
+            doc = json.loads(schema.data)
+            jsonschema.Draft202012Validator.check_schema(doc)
+            assert doc["title"] == schema.name
+            validators[schema.id] = jsonschema.Draft202012Validator(doc)
+        body = json.loads(message.data)
+        validators[schema.id].validate(body)
+        key = (message.log_time, channel.topic)
+        assert key >= last  # written in (time, topic) order
+        last = key
+        topics[channel.topic] += 1
+        if "timestamp" in body:
+            ts = body["timestamp"]
+            assert ts["sec"] * 10**9 + ts["nsec"] == message.log_time
+        if channel.topic == "/events":
+            events.append(body["message"])
+    k = int(S.HORIZON / 0.05) + 1
+    assert topics["/scene"] == 1
+    for d in ("d1", "d2"):
+        assert topics[f"/drones/{d}/pose"] == k
+        assert topics[f"/drones/{d}/location"] == int(S.HORIZON) + 1
+        assert topics[f"/drones/{d}/state"] == int(S.HORIZON) + 1
+    assert topics["/robustness"] == int(S.HORIZON) + 1
+    assert "d1 takes off from rs1 (sortie 0)" in events
+    assert "d1 installs a diverter at t5" in events
+    assert "d1 refills at rs1 until t = 39 s" in events
+    assert "d2 lands at rs2" in events
+    assert sum(e.startswith("clause ") for e in events) == 3
+
+
+def test_mcap_state_follows_the_plan(artefacts: dict[str, bytes]) -> None:
+    reader = make_reader(io.BytesIO(artefacts["trajectory.mcap"]), validate_crcs=True)
+    states = {
+        m.log_time // 10**9: json.loads(m.data)
+        for _s, _c, m in reader.iter_messages(topics=["/drones/d1/state"])
+    }
+    assert states[0]["phase"] == "ground" and states[0]["payload"] == 2
+    assert states[15]["phase"] == "install" and states[15]["target"] == "t1"
+    assert states[18]["payload"] == 1 and states[18]["target"] == "t2"
+    assert states[36]["phase"] == "refill" and states[36]["payload"] == 0
+    assert states[45]["payload"] == 2 and states[45]["sortie"] == 1
+    # Holding 1.2 m above the wire box top (10.3 m), within ±0.3 m of the target box centre.
+    assert states[15]["nearest_obstacle"] == "sw"
+    assert states[15]["obstacle_distance"] == pytest.approx(0.9, abs=1e-6)
+    assert states[15]["drone_distance"] == pytest.approx(10.0, abs=1e-6)  # d2 holds t3
+
+
+def test_manifest_validates_and_records_the_build(artefacts: dict[str, bytes]) -> None:
+    schema = json.loads((ROOT / "schemas" / "manifest.schema.json").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    doc = json.loads(artefacts["manifest.json"])
+    jsonschema.Draft202012Validator(schema).validate(doc)
+    assert doc["mission"]["source_sha256"] == "0" * 63 + "1"
+    assert doc["tool"] == {"name": "missionc", "version": "0.1.0"}
+    assert doc["verification"]["clauses"]["obs"] == {
+        "robustness": 0.3,
+        "worst_time": 18.5,
+        "drone": "d1",
+    }
+    assert doc["solver"]["assignment"] == {
+        "status": "optimal",
+        "objective": 64.0,
+        "bound": 64.0,
+        "gap": 0.0,
+    }
+    d1 = doc["plan"]["drones"]["d1"]["sorties"]
+    assert [s["targets"] for s in d1] == [["t1", "t2"], ["t5"]]
+    assert d1[1]["export"]["mission_start"] == 39.0
+    for s in d1:
+        assert s["export"]["max_deviation"] <= 0.25 + 0.02
+    for path, digest in doc["artefacts"].items():
+        assert hashlib.sha256(artefacts[path]).hexdigest() == digest
+    assert set(doc["artefacts"]) == set(artefacts) - {"manifest.json"}
+    text = artefacts["manifest.json"].decode()
+    assert text.endswith("}\n") and "NaN" not in text and "Infinity" not in text
+    # Canonical: re-serialising with sorted keys keeps the key order.
+    assert list(doc) == sorted(doc)
+
+
+def test_trajectory_csv(artefacts: dict[str, bytes]) -> None:
+    lines = artefacts["d1/trajectory.csv"].decode("ascii").split("\n")
+    assert lines[0] == "t,x,y,z,vx,vy,vz,ax,ay,az" and lines[-1] == ""
+    rows = [r.split(",") for r in lines[1:-1]]
+    assert len(rows) == int(S.HORIZON / 0.05) + 1
+    assert rows[0][:4] == ["0.000", "5.500000", "-7.500000", "0.500000"]
+    assert rows[-1][0] == "70.000"
+    assert all(len(r) == 10 for r in rows)
+    assert not any(c.startswith("-0.000000") or c == "-0.000" for r in rows for c in r)
+    # t = 15 s: holding t1 at (5, 0, 11.2).
+    r = rows[300]
+    assert r[0] == "15.000" and [float(c) for c in r[1:4]] == pytest.approx([5.0, 0.0, 11.2])
