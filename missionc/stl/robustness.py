@@ -82,14 +82,6 @@ def _is_discrete(f: StlFormula) -> bool:
     return _is_discrete(f.left) and _is_discrete(f.right)
 
 
-def _cost(f: StlFormula) -> int:
-    if _is_discrete(f):
-        return 0
-    if isinstance(f, InBox | OutBox | Distance | Compare):
-        return 1
-    return 2
-
-
 def _cmp(op: CmpOp, a: FloatArray, b: float) -> NDArray[np.bool_]:
     if op is CmpOp.LT:
         return a < b
@@ -116,14 +108,26 @@ class Evaluator:
         self.ts = signals.sample_period
         self._dense: dict[StlFormula, FloatArray] = {}
         self._events: dict[PlanEvent, FloatArray] = {}
+        self._pos_t: dict[str, FloatArray] = {}
+        self._alive: dict[tuple[StlFormula, float], tuple[FloatArray, IntArray]] = {}
         self._discrete: dict[int, bool] = {}
 
     # ------------------------------------------------------------------ helpers
     def _disc(self, f: StlFormula) -> bool:
+        """Whether f reads only discrete data (cached by node identity)."""
         key = id(f)
         hit = self._discrete.get(key)
         if hit is None:
-            hit = _is_discrete(f)
+            if isinstance(f, PayloadCmp | PlanEvent | Const):
+                hit = True
+            elif isinstance(f, InBox | OutBox | Distance | Compare):
+                hit = False
+            elif isinstance(f, Not | Always | Eventually):
+                hit = self._disc(f.child)
+            elif isinstance(f, And | Or):
+                hit = all([self._disc(c) for c in f.children])
+            else:
+                hit = self._disc(f.left) and self._disc(f.right)
             self._discrete[key] = hit
         return hit
 
@@ -165,9 +169,25 @@ class Evaluator:
             return speed
         return v[:, axis[k.value]].copy()
 
+    def _axes(self, drone: str) -> FloatArray:
+        """Positions of a drone as a contiguous [3, K] array (cached)."""
+        hit = self._pos_t.get(drone)
+        if hit is None:
+            hit = np.ascontiguousarray(self.s.position(drone).T)
+            self._pos_t[drone] = hit
+        return hit
+
     def box_margin(self, drone: str, lo: FloatArray, hi: FloatArray, idx: IntArray) -> FloatArray:
-        p = self._take(self.s.position(drone), idx)
-        out: FloatArray = np.minimum(p - lo, hi - p).min(axis=1)
+        axes = self._axes(drone)
+        n = idx.shape[0]
+        if n and int(idx[-1]) - int(idx[0]) + 1 == n:
+            p = axes[:, int(idx[0]) : int(idx[-1]) + 1]
+        else:
+            p = axes[:, idx]
+        out: FloatArray = np.minimum(p[0] - lo[0], hi[0] - p[0])
+        for j in (1, 2):
+            np.minimum(out, p[j] - lo[j], out=out)
+            np.minimum(out, hi[j] - p[j], out=out)
         return out
 
     def predicate(self, f: StlFormula, idx: IntArray) -> FloatArray:
@@ -222,6 +242,16 @@ class Evaluator:
             return self._take(dense, idx)
         return self._compute(f, idx)
 
+    def _dense_alive(self, f: StlFormula, dead: float) -> tuple[FloatArray, IntArray]:
+        """Dense values of a discrete formula and the samples where they are not `dead`."""
+        key = (f, dead)
+        hit = self._alive.get(key)
+        if hit is None:
+            dense = self.at(f, self.full())
+            hit = (dense, np.flatnonzero(dense != dead))
+            self._alive[key] = hit
+        return hit
+
     def _compute(self, f: StlFormula, idx: IntArray) -> FloatArray:
         if isinstance(f, Not):
             return -self.at(f.child, idx)
@@ -234,21 +264,46 @@ class Evaluator:
             return self._until(f, idx)
         return self.predicate(f, idx)
 
+    def _cost(self, f: StlFormula) -> int:
+        if self._disc(f):
+            return 0
+        if isinstance(f, InBox | OutBox | Distance | Compare):
+            return 1
+        return 2
+
     def _junction(self, f: And | Or, idx: IntArray) -> FloatArray:
         is_and = isinstance(f, And)
         dead = -np.inf if is_and else np.inf
-        order = sorted(f.children, key=_cost)
-        out = np.full(idx.shape[0], np.inf if is_and else -np.inf)
-        live = np.arange(idx.shape[0])
-        for c in order:
-            if live.shape[0] == 0:
-                break
-            vals = self.at(c, idx[live])
-            if is_and:
-                out[live] = np.minimum(out[live], vals)
+        comb = np.minimum if is_and else np.maximum
+        out: FloatArray | None = None
+        live: IntArray | None = None  # None: every entry is still undecided
+        n = idx.shape[0]
+        contiguous = n > 0 and int(idx[-1]) - int(idx[0]) + 1 == n
+        for c in sorted(f.children, key=self._cost):
+            if out is None and contiguous and self._disc(c):
+                # a discrete first child: start from its cached undecided samples
+                dense, alive = self._dense_alive(c, dead)
+                s0 = int(idx[0])
+                lo = int(np.searchsorted(alive, s0, side="left"))
+                hi = int(np.searchsorted(alive, s0 + n - 1, side="right"))
+                live = alive[lo:hi] - s0
+                out = np.full(n, dead)
+                out[live] = dense[live + s0]
+            elif live is None:
+                vals = self.at(c, idx)
+                out = vals.copy() if out is None else comb(out, vals)
+                decided = out == dead
+                if decided.any():
+                    live = np.flatnonzero(~decided)
             else:
-                out[live] = np.maximum(out[live], vals)
-            live = live[out[live] != dead]
+                assert out is not None
+                if live.shape[0] == 0:
+                    break
+                vals = self.at(c, idx[live])
+                merged = comb(out[live], vals)
+                out[live] = merged
+                live = live[merged != dead]
+        assert out is not None
         return out
 
     def window(
@@ -270,10 +325,17 @@ class Evaluator:
         if ks.shape[0] * w <= min(_GATHER_LIMIT, 2 * span):
             offs = ks[:, None] + np.arange(ia, ib + 1)[None, :]
             ok = offs <= self.k - 1
-            need = np.unique(offs[ok])
+            inside = offs[ok]
+            if ks.shape[0] < 2 or int(np.min(np.diff(ks))) >= w:
+                need = inside  # disjoint windows: already sorted and unique
+                where = np.arange(inside.shape[0])
+            else:
+                srt = np.sort(inside)
+                need = srt[np.concatenate(([True], srt[1:] != srt[:-1]))]
+                where = np.searchsorted(need, inside)
             vals = self.at(child, need)
             mat = np.full(offs.shape, neutral)
-            mat[ok] = vals[np.searchsorted(need, offs[ok])]
+            mat[ok] = vals[where]
             out[valid] = mat.min(axis=1) if is_min else mat.max(axis=1)
             return out
         vals = self.at(child, np.arange(lo_r, hi_r + 1, dtype=np.int64))
