@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from missionc.diagnostics import Diagnostic
+
 
 @dataclass(frozen=True, slots=True)
 class ClauseResult:
@@ -36,7 +38,8 @@ class LimitCheck:
 
 @dataclass(frozen=True, slots=True)
 class Verdict:
-    """The verifier's answer: satisfied iff robustness ≥ ε and every limit holds."""
+    """The verifier's answer: satisfied iff robustness ≥ ε, every limit holds and the checks
+    between samples found nothing; `diagnostics` holds every finding (MC4xx), empty if so."""
 
     satisfied: bool
     robustness: float
@@ -44,3 +47,4 @@ class Verdict:
     sample_period: float
     clauses: tuple[ClauseResult, ...]
     limits: tuple[LimitCheck, ...]
+    diagnostics: tuple[Diagnostic, ...] = ()

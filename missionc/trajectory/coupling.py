@@ -1,0 +1,280 @@
+"""The trajectory stage: Plan IR → Trajectory IR, solved drone by drone, then coupled.
+
+Sorties are separated by refills and only the separation Γ_dis couples drones, so:
+1. every drone with sorties is solved alone (idle and reserve drones, pinned at their pads,
+   enter as constants), each NLP refined until no neglected term is tighter than its ρ;
+2. the exact separation check (closest approach between samples) finds the pairs in
+   conflict; the connected groups of conflicting drones are re-solved jointly from their
+   single-drone solutions, with every other drone held constant; repeated until no conflict.
+`TrajectorySettings.decompose = False` solves all active drones in one NLP instead.
+
+Failures (IPOPT not converged, or ρ* < ε) raise MissionError with MC404 naming the tightest
+margins: a target or station window (drone and sortie), an obstacle or a pair of drones.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.diagnostics import Diagnostic, MissionError
+from missionc.ir.mission import Formulation, Mission
+from missionc.ir.plan import Plan
+from missionc.ir.span import Span
+from missionc.ir.trajectory import DroneTrajectory, SolverReport, Trajectory
+from missionc.trajectory.epigraph import GroupSolution, solve_group
+from missionc.trajectory.guess import drone_guess, obstacle_set
+from missionc.trajectory.layout import Layout
+from missionc.trajectory.primitives import sample_arrays, samples_per_period
+from missionc.trajectory.terms import Nearness, Terms, face_margins, update_terms
+from missionc.trajectory.windows import DroneWindows, all_windows, n_periods
+from missionc.verify.safety import closest_approach
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True, slots=True)
+class TrajectorySettings:
+    """Knobs of the trajectory stage that the mission file does not set."""
+
+    nlp_samples_per_period: int = 4
+    decompose: bool = True
+    refine_rounds: int = 3
+    conflict_rounds: int = 4
+    nearness: Nearness = field(default_factory=Nearness)
+
+
+@dataclass(frozen=True, slots=True)
+class StageLog:
+    """What the stage did: one entry per NLP (group, ρ, iterations, seconds)."""
+
+    solutions: tuple[GroupSolution, ...]
+    seconds: float
+
+
+def _dense(mission: Mission, p: FloatArray, v: FloatArray) -> FloatArray:
+    t = mission.timing
+    return sample_arrays(p, v, t.period, t.sample_period)[1]
+
+
+def _stride(mission: Mission, settings: TrajectorySettings) -> int:
+    per = samples_per_period(mission.timing.period, mission.timing.sample_period)
+    want = max(1, min(per, settings.nlp_samples_per_period))
+    while per % want:
+        want += 1
+    return per // want
+
+
+def _neglected_tighter(
+    mission: Mission, sol: GroupSolution, dense: Mapping[str, FloatArray], terms: Terms
+) -> bool:
+    """True when a margin not in the NLP is below the solution's ρ (needs another round)."""
+    rho = sol.rho - 1e-6
+    ws = mission.workspace
+    gamma = mission.safety.separation
+    for d in sol.drones:
+        p = dense[d]
+        inner = np.minimum(p - np.asarray(ws.lo), np.asarray(ws.hi) - p).min(axis=1)
+        if inner.min() < rho:
+            return True
+        for q, obs in enumerate(mission.obstacles):
+            clear = face_margins(p, obs.box).max(axis=1)
+            faces = terms.obstacles.get(d, {}).get(q)
+            missing = clear < rho
+            if faces is not None:
+                missing &= faces < 0
+            if missing.any():
+                return True
+        for other in dense:
+            if other == d:
+                continue
+            key = (d, other) if (d, other) in terms.pairs else (other, d)
+            mask = terms.pairs.get(key)
+            dist = np.linalg.norm(p - dense[other], axis=1) - gamma
+            bad = dist < rho
+            if mask is not None:
+                bad &= ~mask
+            if bad.any():
+                return True
+    return False
+
+
+def solve_refined(
+    mission: Mission,
+    windows: Mapping[str, DroneWindows],
+    group: tuple[str, ...],
+    start: Mapping[str, tuple[FloatArray, FloatArray]],
+    constant: Mapping[str, FloatArray],
+    settings: TrajectorySettings,
+) -> GroupSolution:
+    """Solve one group, adding the terms its solution comes near until none is neglected."""
+    t = mission.timing
+    per = samples_per_period(t.period, t.sample_period)
+    lay = Layout(group, n_periods(mission), per, t.period)
+    stride = _stride(mission, settings)
+    dense = dict(constant)
+    dense.update({d: _dense(mission, *start[d]) for d in group})
+    terms = Terms()
+    update_terms(terms, mission, group, dense, stride, settings.nearness)
+    cur = dict(start)
+    name = "nlp_" + "_".join(group)
+    sol = solve_group(mission, lay, windows, cur, constant, terms, stride, name)
+    for _ in range(settings.refine_rounds):
+        dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
+        if not _neglected_tighter(mission, sol, dense, terms):
+            break
+        update_terms(terms, mission, group, dense, stride, settings.nearness)
+        cur = {d: (sol.positions[d], sol.velocities[d]) for d in group}
+        sol = solve_group(mission, lay, windows, cur, constant, terms, stride, name)
+    return sol
+
+
+def conflicts(
+    mission: Mission, dense: Mapping[str, FloatArray], margin: float
+) -> list[tuple[str, str]]:
+    """Pairs of drones whose closest approach (linear between samples) is below Γ + margin."""
+    names = sorted(dense)
+    out = []
+    limit = mission.safety.separation + margin
+    for i, a in enumerate(names):
+        for b in names[i + 1 :]:
+            r = dense[a] - dense[b]
+            dist, _ = closest_approach(r[:-1], r[1:])
+            if dist.min() < limit:
+                out.append((a, b))
+    return out
+
+
+def _components(pairs: list[tuple[str, str]]) -> list[tuple[str, ...]]:
+    parent: dict[str, str] = {}
+
+    def find(x: str) -> str:
+        parent.setdefault(x, x)
+        while parent[x] != x:
+            x = parent[x]
+        return x
+
+    for a, b in pairs:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[max(ra, rb)] = min(ra, rb)
+    groups: dict[str, list[str]] = {}
+    for x in sorted(parent):
+        groups.setdefault(find(x), []).append(x)
+    return sorted(tuple(g) for g in groups.values())
+
+
+def _fail(mission: Mission, sol: GroupSolution, why: str) -> Diagnostic:
+    cause = "; ".join(sol.bottleneck) if sol.bottleneck else "no margin identified"
+    span: Span | None = None
+    regions: list[tuple[str, Span]] = [(r.name, r.span) for r in mission.targets]
+    regions += [(r.name, r.span) for r in mission.stations]
+    regions += [(r.name, r.span) for r in mission.obstacles]
+    for label in sol.bottleneck:
+        for region, where in regions:
+            if f"`{region}`" in label:
+                span = where
+                break
+        if span is not None:
+            break
+    if span is None:
+        span = mission.drone(sol.drones[0]).span
+    return Diagnostic(
+        "MC404",
+        f"trajectory optimisation of {', '.join(f'`{d}`' for d in sol.drones)} failed: {why}; "
+        f"tightest: {cause}",
+        span,
+        hint="give the plan more time for the named leg or hold (slower schedule, larger "
+        "boxes), lower ε, or move the named drones or obstacle apart",
+        notes=(f"IPOPT status {sol.report.status} after {sol.report.iterations} iterations",),
+    )
+
+
+def optimise_logged(
+    mission: Mission, plan: Plan, settings: TrajectorySettings | None = None
+) -> tuple[Trajectory, StageLog]:
+    """Plan IR → Trajectory IR (every drone, waypoints every T up to the horizon), with the
+    log of the NLPs solved. Raises MissionError (MC404) when no trajectory reaches ε."""
+    settings = settings or TrajectorySettings()
+    if mission.solver.formulation is Formulation.SMOOTH:
+        from missionc.trajectory.smooth import optimise_smooth
+
+        return optimise_smooth(mission, plan, settings)
+    t0 = time.perf_counter()
+    n = n_periods(mission)
+    windows = all_windows(mission, plan)
+    obs = obstacle_set(mission)
+    guess = {d: drone_guess(mission, w, n, obs) for d, w in sorted(windows.items())}
+    free = tuple(d for d in sorted(windows) if not windows[d].idle)
+    idle = {d: _dense(mission, *guess[d]) for d in sorted(windows) if windows[d].idle}
+    state = dict(guess)
+    log: list[GroupSolution] = []
+    best: dict[tuple[str, ...], GroupSolution] = {}
+    groups = [(d,) for d in free] if settings.decompose else ([free] if free else [])
+    for grp in groups:
+        sol = solve_refined(mission, windows, grp, state, idle, settings)
+        log.append(sol)
+        best[grp] = sol
+        state.update({d: (sol.positions[d], sol.velocities[d]) for d in grp})
+    eps = mission.safety.epsilon
+    if settings.decompose:
+        for _ in range(settings.conflict_rounds):
+            dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
+            bad = [p for p in conflicts(mission, dense, eps) if p[0] in free or p[1] in free]
+            if not bad:
+                break
+            for grp in _components(bad):
+                grp_free = tuple(d for d in grp if d in free)
+                constant = {d: dense[d] for d in dense if d not in grp_free}
+                sol = solve_refined(mission, windows, grp_free, state, constant, settings)
+                log.append(sol)
+                for key in [k for k in best if set(k) & set(grp_free)]:
+                    del best[key]
+                best[grp_free] = sol
+                state.update({d: (sol.positions[d], sol.velocities[d]) for d in grp_free})
+    diags = []
+    for _grp, sol in sorted(best.items()):
+        if not sol.report.success:
+            diags.append(_fail(mission, sol, f"IPOPT returned {sol.report.status}"))
+        elif sol.rho < eps:
+            diags.append(
+                _fail(mission, sol, f"best robustness {sol.rho:.3f} m is below ε = {eps:g} m")
+            )
+    if diags:
+        raise MissionError(diags)
+    trajectory = Trajectory(
+        mission=mission.name,
+        period=mission.timing.period,
+        drones=tuple(_drone_ir(d, *state[d]) for d in sorted(state)),
+        formulation=Formulation.EPIGRAPH.value,
+        reports=tuple(s.report for s in log),
+    )
+    return trajectory, StageLog(tuple(log), time.perf_counter() - t0)
+
+
+def _drone_ir(name: str, p: FloatArray, v: FloatArray) -> DroneTrajectory:
+    def rows(a: FloatArray) -> tuple[tuple[float, float, float], ...]:
+        r = np.round(a, 9) + 0.0  # fixed precision, no negative zero
+        return tuple((float(x), float(y), float(z)) for x, y, z in r)
+
+    return DroneTrajectory(name, rows(p), rows(v))
+
+
+def optimise(
+    mission: Mission, plan: Plan, settings: TrajectorySettings | None = None
+) -> Trajectory:
+    """Plan IR → Trajectory IR. Raises MissionError (MC404) when optimisation fails."""
+    return optimise_logged(mission, plan, settings)[0]
+
+
+__all__ = [
+    "SolverReport",
+    "StageLog",
+    "TrajectorySettings",
+    "optimise",
+    "optimise_logged",
+]

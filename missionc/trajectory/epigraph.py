@@ -1,0 +1,294 @@
+"""The exact (epigraph) trajectory NLP of a group of drones, solved with IPOPT.
+
+Input: the mission, every drone's `DroneWindows`, a start point (positions and velocities
+[N+1, 3] per drone), the free drones of this group, and the dense positions of the drones held
+constant. Output: `GroupSolution` — waypoints of the free drones, ρ, IPOPT's report and the
+labels of the tightest margins (what limits ρ; named in MC404).
+
+    maximise   ρ − w·∫|a|² dt
+    subject to v_k = v_{k−1} + (15/8)·δ_k/T,  |δ_k| ≤ a_max·T²·√3/5,  |v_k| ≤ v_max (exact:
+               the velocity is monotone on a segment), pads pinned before take-off,
+               ρ ≤ inside margins of the target/station box during its window and of the
+               workspace faces (NLP samples, tightened by a_max·h²/8 so that the continuous
+               primitive keeps the margin), ρ ≤ the fixed face margin of nearby obstacles and
+               ρ ≤ |p_a − p_b| − Γ for nearby pairs (dense samples).
+
+ρ is free below (bounded by −ρ_cap), so the problem is feasible whenever the dynamics are,
+and ρ* < ε names the bottleneck instead of an opaque infeasibility.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.ir.mission import Mission
+from missionc.ir.trajectory import SolverReport
+from missionc.trajectory.layout import Layout, Rows
+from missionc.trajectory.primitives import ENERGY_GAIN, VELOCITY_GAIN
+from missionc.trajectory.terms import Terms
+from missionc.trajectory.windows import DroneWindows
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+RHO_CAP = 10.0
+INF = np.inf
+
+
+@dataclass(frozen=True, slots=True)
+class GroupSolution:
+    drones: tuple[str, ...]
+    positions: dict[str, FloatArray]
+    velocities: dict[str, FloatArray]
+    rho: float
+    report: SolverReport
+    bottleneck: tuple[str, ...]
+    seconds: float
+
+
+def _box_rows(
+    rows: Rows,
+    lay: Layout,
+    g: int,
+    idx: IntArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    tight: FloatArray,
+    label: str | IntArray,
+    faces: NDArray[np.bool_] | None = None,
+) -> None:
+    """ρ ≤ p_j − lo_j − t_j and ρ ≤ hi_j − p_j − t_j at samples idx (optionally per face)."""
+    for j in range(3):
+        for side in (0, 1):
+            sel = idx if faces is None else idx[faces[:, 2 * j + side]]
+            if sel.size == 0:
+                continue
+            lab = label if isinstance(label, str) else label[faces[:, 2 * j + side]]  # type: ignore[index]
+            cols, vals = lay.sample_rows(g, sel, np.full(sel.size, j))
+            cols = np.concatenate([cols, np.full((sel.size, 1), lay.rho)], axis=1)
+            if side == 0:  # p − ρ ≥ lo + t
+                vals = np.concatenate([vals, -np.ones((sel.size, 1))], axis=1)
+                rows.add(cols, vals, lo[j] + tight[j], INF, lab)
+            else:  # p + ρ ≤ hi − t
+                vals = np.concatenate([vals, np.ones((sel.size, 1))], axis=1)
+                rows.add(cols, vals, -INF, hi[j] - tight[j], lab)
+
+
+def build_rows(
+    mission: Mission,
+    lay: Layout,
+    windows: Mapping[str, DroneWindows],
+    terms: Terms,
+    nlp_stride: int,
+) -> Rows:
+    """Every linear row of the group: dynamics, acceleration, windows, workspace, obstacles."""
+    T, n, per = lay.period, lay.n, lay.per
+    rows = Rows()
+    for g, name in enumerate(lay.drones):
+        drone, w = mission.drone(name), windows[name]
+        a_max, ks = np.asarray(drone.a_max), np.arange(max(w.pinned_until, 0) + 1, n + 1)
+        h = T / (per // nlp_stride)
+        tight = a_max * h * h / 8.0
+        for j in range(3):
+            jj = np.full(ks.size, j)
+            pk, pk1 = lay.pcol(g, ks, jj), lay.pcol(g, ks - 1, jj)
+            vk, vk1 = lay.vcol(g, ks, jj), lay.vcol(g, ks - 1, jj)
+            gain = VELOCITY_GAIN / T
+            cols = np.stack([vk, vk1, pk, pk1], axis=1)
+            vals = np.tile([1.0, -1.0 + VELOCITY_GAIN, -gain, gain], (ks.size, 1))
+            rows.add(cols, vals, 0.0, 0.0, f"dynamics of `{name}`")
+            bound = a_max[j] * T * T * math.sqrt(3.0) / 5.0
+            rows.add(
+                np.stack([pk, pk1, vk1], axis=1),
+                np.tile([1.0, -1.0, -T], (ks.size, 1)),
+                -bound,
+                bound,
+                f"acceleration limit of `{name}`",
+            )
+        for win in w.windows:
+            idx = np.arange(win.ka * per, win.kb * per + 1, nlp_stride)
+            lo, hi = np.asarray(win.box.lo), np.asarray(win.box.hi)
+            label = f"{win.kind} `{win.name}` held by `{name}` (sortie {win.sortie}) over " + (
+                f"[{win.ka * T:g}, {win.kb * T:g}] s"
+            )
+            _box_rows(rows, lay, g, idx, lo, hi, tight, label)
+        ws_mask = terms.workspace.get(name)
+        if ws_mask is not None and ws_mask.any():
+            idx_all = np.arange(0, n * per + 1, nlp_stride)
+            keep = ws_mask.any(axis=1)
+            lab = rows.label_id(f"workspace of `{name}`")
+            ws = mission.workspace
+            _box_rows(
+                rows,
+                lay,
+                g,
+                idx_all[keep],
+                np.asarray(ws.lo),
+                np.asarray(ws.hi),
+                tight,
+                np.full(int(keep.sum()), lab),
+                ws_mask[keep],
+            )
+        for q, faces in sorted(terms.obstacles.get(name, {}).items()):
+            obs = mission.obstacles[q]
+            idx = np.flatnonzero(faces >= 0)
+            if idx.size == 0:
+                continue
+            f = faces[idx]
+            axis, side = f // 2, f % 2
+            cols, vals = lay.sample_rows(g, idx, axis)
+            cols = np.concatenate([cols, np.full((idx.size, 1), lay.rho)], axis=1)
+            sign = np.where(side == 0, 1.0, -1.0)  # lo side: p + ρ ≤ lo; hi side: p − ρ ≥ hi
+            vals = np.concatenate([vals, sign[:, None]], axis=1)
+            lo, hi = np.asarray(obs.box.lo)[axis], np.asarray(obs.box.hi)[axis]
+            lb = np.where(side == 0, -INF, hi)
+            ub = np.where(side == 0, lo, INF)
+            rows.add(cols, vals, lb, ub, f"clearance of `{name}` from obstacle `{obs.name}`")
+    return rows
+
+
+def _sparse(rows: Rows, nx: int) -> tuple[ca.DM, FloatArray, FloatArray, IntArray]:
+    r, c, v, lb, ub, lab = rows.triplets()
+    return ca.DM.triplet(r.tolist(), c.tolist(), v.tolist(), rows.count, nx), lb, ub, lab
+
+
+def solve_group(
+    mission: Mission,
+    lay: Layout,
+    windows: Mapping[str, DroneWindows],
+    start: Mapping[str, tuple[FloatArray, FloatArray]],
+    constant: Mapping[str, FloatArray],
+    terms: Terms,
+    nlp_stride: int,
+    name: str,
+) -> GroupSolution:
+    """Build and solve the epigraph NLP of the drones in `lay` (see the module docstring)."""
+    import time
+
+    t0 = time.perf_counter()
+    T, n = lay.period, lay.n
+    gamma = mission.safety.separation
+    rows = build_rows(mission, lay, windows, terms, nlp_stride)
+    a_lin, lbl, ubl, lab = _sparse(rows, lay.nx)
+    x = ca.SX.sym("x", lay.nx)
+    g_parts = [ca.mtimes(a_lin, x)]
+    lbg, ubg = [lbl], [ubl]
+    sep_labels: list[str] = []
+    sep_sizes: list[int] = []
+    col = {d: i for i, d in enumerate(lay.drones)}
+    for (a, b), mask in sorted(terms.pairs.items()):
+        idx = np.flatnonzero(mask)
+        if idx.size == 0:
+            continue
+        diffs = []
+        for j in range(3):
+            ca_, va = lay.sample_rows(col[a], idx, np.full(idx.size, j))
+            ra = np.repeat(np.arange(idx.size), 3)
+            m_a = ca.DM.triplet(
+                ra.tolist(), ca_.ravel().tolist(), va.ravel().tolist(), idx.size, lay.nx
+            )
+            if b in col:
+                cb, vb = lay.sample_rows(col[b], idx, np.full(idx.size, j))
+                m_b = ca.DM.triplet(
+                    ra.tolist(), cb.ravel().tolist(), vb.ravel().tolist(), idx.size, lay.nx
+                )
+                diffs.append(ca.mtimes(m_a - m_b, x))
+            else:
+                diffs.append(ca.mtimes(m_a, x) - ca.DM(constant[b][idx, j]))
+        dist = ca.sqrt(diffs[0] ** 2 + diffs[1] ** 2 + diffs[2] ** 2 + 1e-8)
+        g_parts.append(dist - x[lay.rho])
+        lbg.append(np.full(idx.size, gamma))
+        ubg.append(np.full(idx.size, INF))
+        sep_labels.append(f"separation of `{a}` and `{b}`")
+        sep_sizes.append(idx.size)
+    # energy: Σ (30/7) δ² / T³ over the free segments
+    w_energy = mission.objective.energy_weight
+    energy = ca.SX(0)
+    lbx = np.full(lay.nx, -INF)
+    ubx = np.full(lay.nx, INF)
+    x0 = np.zeros(lay.nx)
+    for g, d in enumerate(lay.drones):
+        drone, win = mission.drone(d), windows[d]
+        p0, v0 = start[d]
+        lay.pack(x0, g, p0, v0)
+        vmax = np.asarray(drone.v_max)
+        for k in range(n + 1):
+            vc = lay.vcol(g, k, np.arange(3))
+            lbx[vc], ubx[vc] = -vmax, vmax
+        k_pin = max(win.pinned_until, 0)
+        for k in range(k_pin + 1):
+            pc, vc = lay.pcol(g, k, np.arange(3)), lay.vcol(g, k, np.arange(3))
+            lbx[pc] = ubx[pc] = np.asarray(win.pad)
+            lbx[vc] = ubx[vc] = 0.0
+            x0[pc], x0[vc] = np.asarray(win.pad), 0.0
+        base = g * lay.block
+        pm = ca.reshape(x[base : base + 3 * (n + 1)], 3, n + 1).T
+        vm = ca.reshape(x[base + 3 * (n + 1) : base + 6 * (n + 1)], 3, n + 1).T
+        dlt = pm[k_pin + 1 :, :] - pm[k_pin:-1, :] - T * vm[k_pin:-1, :]
+        energy = energy + ENERGY_GAIN / T**3 * ca.sumsqr(dlt)
+    x0 = np.clip(x0, lbx, ubx)
+    lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, RHO_CAP
+    # start ρ at the smallest margin of the start point (a feasible value for ρ's rows)
+    x0[lay.rho] = 0.0
+    g_all = ca.vertcat(*g_parts)
+    lbg_all, ubg_all = np.concatenate(lbg), np.concatenate(ubg)
+    gfun = ca.Function("g", [x], [g_all])
+    g0 = np.asarray(gfun(x0)).ravel()
+    has_rho = np.zeros(g0.size, dtype=bool)
+    r_idx, c_idx, _, _, _, _ = rows.triplets()
+    has_rho[np.unique(r_idx[c_idx == lay.rho])] = True
+    has_rho[rows.count :] = True
+    slack = np.minimum(g0 - lbg_all, ubg_all - g0)[has_rho]
+    x0[lay.rho] = float(np.clip(slack.min() if slack.size else 0.0, -RHO_CAP, RHO_CAP))
+    reg = max(w_energy, 1e-6)
+    f = -x[lay.rho] + reg * energy
+    opts: dict[str, Any] = {
+        "ipopt.print_level": 0,
+        "ipopt.sb": "yes",
+        "print_time": False,
+        "ipopt.tol": mission.solver.nlp_tol,
+        "ipopt.acceptable_tol": 1e-4,
+        "ipopt.max_iter": mission.solver.nlp_max_iter,
+        "ipopt.linear_solver": "mumps",
+        "ipopt.mu_strategy": "adaptive",
+    }
+    solver = ca.nlpsol(name, "ipopt", {"x": x, "f": f, "g": g_all}, opts)
+    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg_all, ubg=ubg_all)
+    stats = solver.stats()
+    xs = np.asarray(sol["x"]).ravel()
+    rho = float(xs[lay.rho])
+    gs = np.asarray(sol["g"]).ravel()
+    labels = list(rows.labels) + sep_labels
+    label_of = np.concatenate(
+        [lab] + [np.full(s, len(rows.labels) + i) for i, s in enumerate(sep_sizes)]
+    ).astype(np.int64)
+    slack_all = np.minimum(gs - lbg_all, ubg_all - gs)
+    order = np.argsort(np.where(has_rho, slack_all, INF), kind="stable")
+    tight_labels: list[str] = []
+    for r in order[:200]:
+        if not has_rho[r] or (slack_all[r] > 1e-4 and tight_labels):
+            break
+        text = labels[label_of[r]]
+        if text not in tight_labels:
+            tight_labels.append(text)
+        if len(tight_labels) >= 3:
+            break
+    pos = {d: lay.unpack(xs, g)[0].copy() for g, d in enumerate(lay.drones)}
+    vel = {d: lay.unpack(xs, g)[1].copy() for g, d in enumerate(lay.drones)}
+    report = SolverReport(
+        name=name,
+        status=str(stats.get("return_status", "unknown")),
+        success=bool(stats.get("success", False)),
+        iterations=int(stats.get("iter_count", -1)),
+        objective=float(np.asarray(sol["f"]).ravel()[0]),
+    )
+    return GroupSolution(
+        lay.drones, pos, vel, rho, report, tuple(tight_labels), time.perf_counter() - t0
+    )

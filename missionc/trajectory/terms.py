@@ -1,0 +1,141 @@
+"""Which margin terms a trajectory NLP carries.
+
+Input: the current dense positions of the drones (the guess, later a solution). Output:
+`Terms`, the workspace faces, obstacle faces and pairs of drones worth constraining, as
+boolean masks over samples. Only terms that can matter are kept: a workspace face the drone
+comes within `near_workspace` of, an obstacle it comes within `near_obstacle` of (with the
+face fixed: the one with the largest margin over each run of nearby samples, else per
+sample), a pair of drones within Γ + `near_pair` of each other. The verifier checks all.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.ir.mission import Box, Mission
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+
+@dataclass(frozen=True, slots=True)
+class Nearness:
+    near_workspace: float = 3.0
+    near_obstacle: float = 3.0
+    near_pair: float = 3.0
+
+
+def face_margins(p: FloatArray, box: Box) -> FloatArray:
+    """Outside margins [K, 6] of the six faces: face 2j is lo_j − p_j, face 2j+1 is p_j − hi_j."""
+    lo, hi = np.asarray(box.lo), np.asarray(box.hi)
+    m = np.empty((p.shape[0], 6))
+    m[:, 0::2] = lo[None, :] - p
+    m[:, 1::2] = p - hi[None, :]
+    return m
+
+
+def box_distance(p: FloatArray, box: Box) -> FloatArray:
+    """Euclidean distance [K] from points to a box (0 inside)."""
+    lo, hi = np.asarray(box.lo), np.asarray(box.hi)
+    d = np.maximum(np.maximum(lo[None, :] - p, p - hi[None, :]), 0.0)
+    return np.asarray(np.sqrt(np.sum(d * d, axis=1)), dtype=np.float64)
+
+
+def _runs(mask: BoolArray) -> list[tuple[int, int]]:
+    """[start, end) of each run of True."""
+    m = np.concatenate(([False], mask, [False])).astype(np.int8)
+    d = np.diff(m)
+    return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=True))
+
+
+def choose_faces(margins: FloatArray, mask: BoolArray) -> IntArray:
+    """Face per sample (−1 where not masked): per run the face with the largest minimum
+    margin when it is positive over the whole run, else the best face of each sample."""
+    faces = np.full(margins.shape[0], -1, dtype=np.int64)
+    for a, b in _runs(mask):
+        worst = margins[a:b].min(axis=0)
+        f = int(np.argmax(worst))
+        if worst[f] > 0.0:
+            faces[a:b] = f
+        else:
+            faces[a:b] = np.argmax(margins[a:b], axis=1)
+    return faces
+
+
+@dataclass
+class Terms:
+    """Masks per free drone: workspace faces at NLP samples [Kn, 6] (inside margins), obstacle
+    faces at dense samples {obstacle index: faces [K] (−1 = none)}, pairs {(a, b): mask [K]}
+    (b may be a drone held constant)."""
+
+    workspace: dict[str, BoolArray] = field(default_factory=dict)
+    obstacles: dict[str, dict[int, IntArray]] = field(default_factory=dict)
+    pairs: dict[tuple[str, str], BoolArray] = field(default_factory=dict)
+
+    def size(self) -> int:
+        n = sum(int(m.sum()) for m in self.workspace.values())
+        n += sum(int((f >= 0).sum()) for d in self.obstacles.values() for f in d.values())
+        return n + sum(int(m.sum()) for m in self.pairs.values())
+
+
+def update_terms(
+    terms: Terms,
+    mission: Mission,
+    free: tuple[str, ...],
+    dense: Mapping[str, FloatArray],
+    nlp_stride: int,
+    near: Nearness,
+    threshold_scale: float = 1.0,
+) -> int:
+    """Add the terms the positions `dense` (every drone, [K, 3]) come near; returns how many
+    were added. Faces already chosen are kept."""
+    added = 0
+    ws = mission.workspace
+    lo, hi = np.asarray(ws.lo), np.asarray(ws.hi)
+    gamma = mission.safety.separation
+    for name in free:
+        p = dense[name]
+        pn = p[::nlp_stride]
+        inner = np.concatenate([pn - lo[None, :], hi[None, :] - pn], axis=1)[:, [0, 3, 1, 4, 2, 5]]
+        new = inner < near.near_workspace * threshold_scale
+        old = terms.workspace.get(name)
+        if old is not None:
+            added += int((new & ~old).sum())
+            new = new | old
+        else:
+            added += int(new.sum())
+        terms.workspace[name] = new
+        per_obs = terms.obstacles.setdefault(name, {})
+        for q, obs in enumerate(mission.obstacles):
+            close = box_distance(p, obs.box) < near.near_obstacle * threshold_scale
+            faces = per_obs.get(q)
+            if faces is None:
+                faces = np.full(p.shape[0], -1, dtype=np.int64)
+            fresh = close & (faces < 0)
+            if fresh.any():
+                chosen = choose_faces(face_margins(p, obs.box), fresh)
+                faces = np.where(fresh, chosen, faces)
+                added += int(fresh.sum())
+                per_obs[q] = faces
+    names = sorted(dense)
+    for name in free:
+        for other in names:
+            if other == name or (other in free and other < name):
+                continue
+            key = (name, other)
+            d = np.linalg.norm(dense[name] - dense[other], axis=1)
+            new = d < gamma + near.near_pair * threshold_scale
+            old = terms.pairs.get(key)
+            if old is not None:
+                added += int((new & ~old).sum())
+                new = new | old
+            else:
+                added += int(new.sum())
+            if new.any():
+                terms.pairs[key] = new
+    return added
