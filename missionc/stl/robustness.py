@@ -272,39 +272,66 @@ class Evaluator:
         return 2
 
     def _junction(self, f: And | Or, idx: IntArray) -> FloatArray:
+        dead = -np.inf if isinstance(f, And) else np.inf
+        pos, vals = self._sparse_junction(f, idx)
+        if pos.shape[0] == idx.shape[0]:
+            return vals
+        out = np.full(idx.shape[0], dead)
+        out[pos] = vals
+        return out
+
+    def _sparse_junction(self, f: And | Or, idx: IntArray) -> tuple[IntArray, FloatArray]:
+        """(positions into idx still undecided, their values): every other entry of the
+        junction is its absorbing value (−inf for ∧, +inf for ∨).
+
+        Children are evaluated cheapest first (discrete ones from cached samples), each only at
+        the undecided positions; a child junction of the other kind is merged sparsely (its
+        absorbing value is this junction's neutral one)."""
         is_and = isinstance(f, And)
         dead = -np.inf if is_and else np.inf
+        neutral = -dead
         comb = np.minimum if is_and else np.maximum
-        out: FloatArray | None = None
-        live: IntArray | None = None  # None: every entry is still undecided
         n = idx.shape[0]
         contiguous = n > 0 and int(idx[-1]) - int(idx[0]) + 1 == n
+        pos: IntArray | None = None  # None: every position is still undecided
+        vals: FloatArray | None = None
         for c in sorted(f.children, key=self._cost):
-            if out is None and contiguous and self._disc(c):
-                # a discrete first child: start from its cached undecided samples
-                dense, alive = self._dense_alive(c, dead)
-                s0 = int(idx[0])
-                lo = int(np.searchsorted(alive, s0, side="left"))
-                hi = int(np.searchsorted(alive, s0 + n - 1, side="right"))
-                live = alive[lo:hi] - s0
-                out = np.full(n, dead)
-                out[live] = dense[live + s0]
-            elif live is None:
-                vals = self.at(c, idx)
-                out = vals.copy() if out is None else comb(out, vals)
-                decided = out == dead
+            if pos is None:
+                if vals is None and contiguous and self._disc(c):
+                    dense, alive = self._dense_alive(c, dead)
+                    s0 = int(idx[0])
+                    lo = int(np.searchsorted(alive, s0, side="left"))
+                    hi = int(np.searchsorted(alive, s0 + n - 1, side="right"))
+                    pos = alive[lo:hi] - s0
+                    vals = dense[alive[lo:hi]]
+                    continue
+                if isinstance(c, And | Or) and isinstance(c, And) != is_and:
+                    cpos, cvals = self._sparse_junction(c, idx)
+                    if vals is None:
+                        vals = np.full(n, neutral)
+                    merged = comb(vals[cpos], cvals)
+                    vals[cpos] = merged
+                    if not (merged == dead).any():
+                        continue
+                else:
+                    v = self.at(c, idx)
+                    vals = v.copy() if vals is None else comb(vals, v)
+                decided = vals == dead
                 if decided.any():
-                    live = np.flatnonzero(~decided)
+                    pos = np.flatnonzero(~decided)
+                    vals = vals[pos]
             else:
-                assert out is not None
-                if live.shape[0] == 0:
+                assert vals is not None
+                if pos.shape[0] == 0:
                     break
-                vals = self.at(c, idx[live])
-                merged = comb(out[live], vals)
-                out[live] = merged
-                live = live[merged != dead]
-        assert out is not None
-        return out
+                vals = comb(vals, self.at(c, idx[pos]))
+                keep = vals != dead
+                if not keep.all():
+                    pos, vals = pos[keep], vals[keep]
+        assert vals is not None
+        if pos is None:
+            pos = np.arange(n, dtype=np.int64)
+        return pos, vals
 
     def window(
         self, child: StlFormula, idx: IntArray, ia: int, ib: int, is_min: bool
@@ -372,13 +399,11 @@ class Evaluator:
             v, kk, d = self.trace(f.child, k)
             return -v, kk, d
         if isinstance(f, And | Or):
-            best: tuple[float, int, str | None] | None = None
-            for c in f.children:
-                r = self.trace(c, k)
-                if best is None or (r[0] < best[0] if isinstance(f, And) else r[0] > best[0]):
-                    best = r
-            assert best is not None
-            return best
+            # values at k (short-circuit makes most children cheap), then follow the decisive one
+            at_k = np.array([k], dtype=np.int64)
+            vals = [float(self.at(c, at_k)[0]) for c in f.children]
+            i = int(np.argmin(vals) if isinstance(f, And) else np.argmax(vals))
+            return self.trace(f.children[i], k)
         if isinstance(f, Always | Eventually):
             ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
             is_min = isinstance(f, Always)
