@@ -401,8 +401,8 @@ class Evaluator:
         if isinstance(f, And | Or):
             # values at k (short-circuit makes most children cheap), then follow the decisive one
             at_k = np.array([k], dtype=np.int64)
-            vals = [float(self.at(c, at_k)[0]) for c in f.children]
-            i = int(np.argmin(vals) if isinstance(f, And) else np.argmax(vals))
+            here = [float(self.at(c, at_k)[0]) for c in f.children]
+            i = int(np.argmin(here) if isinstance(f, And) else np.argmax(here))
             return self.trace(f.children[i], k)
         if isinstance(f, Always | Eventually):
             ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
