@@ -29,7 +29,7 @@ from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.stl.lower import lower, lower_scheduled
 from missionc.stl.robustness import evaluate
 from missionc.stl.signals import Signals, signals_from_plan
-from missionc.stl.smooth import smooth_robustness
+from missionc.stl.smooth import casadi_robustness, smooth_robustness
 
 RESULTS = Path(__file__).resolve().parent / "results"
 
@@ -45,19 +45,21 @@ def _box(c: tuple[float, float, float], h: tuple[float, float, float]) -> Box:
     return Box((c[0] - h[0], c[1] - h[1], c[2] - h[2]), (c[0] + h[0], c[1] + h[1], c[2] + h[2]))
 
 
-def scenario() -> tuple[Mission, Plan, Signals]:
+def scenario(
+    n_drones: int = N_DRONES, per_drone: int = PER_DRONE, horizon: float = HORIZON
+) -> tuple[Mission, Plan, Signals]:
     """Mission, plan and sampled paths of the benchmark."""
-    n_t = N_DRONES * PER_DRONE
+    n_t = n_drones * per_drone
     targets = tuple(
         Target(f"t{i:03d}", _box((10.0 * i, 0.0, 20.0), (0.5, 0.5, 0.5))) for i in range(n_t)
     )
     stations = tuple(
         Station(f"rs{j}", Box((300.0 * j + 140, -60.0, 0.0), (300.0 * j + 160, -40.0, 2.0)))
-        for j in range(N_DRONES)
+        for j in range(n_drones)
     )
     towers = tuple(
         Obstacle(f"tw{j}", _box((300.0 * j + 5.0, 0.0, 7.5), (1.0, 1.0, 7.5)))
-        for j in range(N_DRONES + 1)
+        for j in range(n_drones + 1)
     )
     drones = tuple(
         Drone(
@@ -69,7 +71,7 @@ def scenario() -> tuple[Mission, Plan, Signals]:
             (2.0, 2.0, 2.0),
             stations[j].box.center,
         )
-        for j in range(N_DRONES)
+        for j in range(n_drones)
     )
     mission = Mission(
         name="bench_stl",
@@ -82,18 +84,18 @@ def scenario() -> tuple[Mission, Plan, Signals]:
         homes=(),
         targets=targets,
         drones=drones,
-        timing=Timing(HORIZON, HOLD, REFILL, 1.0, TS),
+        timing=Timing(horizon, HOLD, REFILL, 1.0, TS),
         safety=Safety(3.0, 0.1),
     )
-    times = np.round(np.arange(round(HORIZON / TS) + 1) * TS, 9)
+    times = np.round(np.arange(round(horizon / TS) + 1) * TS, 9)
     plans, positions = [], {}
     for j, d in enumerate(drones):
         pad = np.array(d.pad)
         knots_t, knots_p = [0.0], [pad]
         t = 10.0
         sorties = []
-        mine = targets[j * PER_DRONE : (j + 1) * PER_DRONE]
-        for s in range(PER_DRONE // CAPACITY):
+        mine = targets[j * per_drone : (j + 1) * per_drone]
+        for s in range(per_drone // CAPACITY):
             takeoff = t
             knots_t.append(t)
             knots_p.append(pad)
@@ -109,13 +111,13 @@ def scenario() -> tuple[Mission, Plan, Signals]:
             land = t
             knots_t.append(t)
             knots_p.append(pad)
-            last = s == PER_DRONE // CAPACITY - 1
+            last = s == per_drone // CAPACITY - 1
             refill_end = land if last else land + REFILL
             sorties.append(
                 Sortie(d.name, s, d.start, d.start, takeoff, land, refill_end, tuple(visits), 0.0)
             )
             t = refill_end
-        knots_t.append(HORIZON)
+        knots_t.append(horizon)
         knots_p.append(pad)
         kt, kp = np.array(knots_t), np.array(knots_p)
         positions[d.name] = np.stack([np.interp(times, kt, kp[:, a]) for a in range(3)], axis=1)
@@ -143,6 +145,31 @@ def _time(fn: object, repeat: int = 3) -> tuple[float, object]:
     return best, out
 
 
+def casadi_figures() -> dict[str, float]:
+    """Build the CasADi smooth robustness of a smaller scheduled spec (3 drones, 15 targets,
+    6 min at 20 Hz) with symbolic positions; compare its value with the numpy backend."""
+    import casadi as ca
+
+    mission, plan, sig = scenario(3, 5, 360.0)
+    spec = lower_scheduled(mission, plan)
+    k = sig.n_samples
+    ref = float(smooth_robustness(spec, sig))
+    args = [sig.positions[d] for d in sig.positions]
+    out: dict[str, float] = {"casadi_samples_per_drone": k, "casadi_clauses": len(spec.clauses)}
+    for kind, sym in (("sx", ca.SX.sym), ("mx", ca.MX.sym)):
+        start = time.perf_counter()
+        pos = {d: sym(f"p_{d}", k, 3) for d in sig.positions}
+        expr = casadi_robustness(spec, pos, sig.times)
+        fn = ca.Function("rho", list(pos.values()), [expr])
+        out[f"casadi_{kind}_build_s"] = round(time.perf_counter() - start, 4)
+        out[f"casadi_{kind}_nodes"] = int(fn.n_nodes())
+        start = time.perf_counter()
+        value = float(fn(*args))
+        out[f"casadi_{kind}_eval_s"] = round(time.perf_counter() - start, 4)
+        out[f"casadi_{kind}_minus_numpy"] = float(f"{value - ref:.3e}")
+    return out
+
+
 def main() -> None:
     mission, plan, sig = scenario()
     t_lower, spec = _time(lambda: lower(mission))
@@ -163,6 +190,7 @@ def main() -> None:
         "smooth_scheduled_numpy_s": round(t_smooth, 4),
         "smooth_scheduled_robustness": round(float(smooth), 6),  # type: ignore[arg-type]
         "target_exact_phi_s": 1.0,
+        **casadi_figures(),
     }
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "stl.json").write_text(json.dumps(figures, indent=2, sort_keys=True) + "\n")
