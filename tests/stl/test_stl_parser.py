@@ -215,3 +215,27 @@ def test_random_round_trip(seed: int) -> None:
     g = parse(printed)
     assert shape(g) == shape(f), (text, printed)
     assert unparse(g) == printed
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_garbage_raises_only_mission_errors(seed: int) -> None:
+    r = random.Random(seed)
+    words = "always eventually until and or not implies in dist é".split()
+    alphabet = [*"()[],+-*<>=. 0123456789Txyzd\n", *words]
+    for _ in range(200):
+        text = "".join(r.choice(alphabet) for _ in range(r.randint(0, 12)))
+        try:
+            f = parse(text)
+        except MissionError as exc:
+            assert exc.diagnostics and all(d.code in ("MC104", "MC211") for d in exc.diagnostics)
+            assert all(d.span is not None and d.span.column >= COL for d in exc.diagnostics)
+            continue
+        assert parse(unparse(f)) is not None
+
+
+def test_explain_pages_exist() -> None:
+    from missionc.diagnostics import explain
+
+    for code, title in (("MC104", "syntax"), ("MC208", "horizon"), ("MC211", "type")):
+        page = explain(code)
+        assert page is not None and page.startswith(f"# {code}: ") and title in page.lower()
