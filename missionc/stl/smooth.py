@@ -13,6 +13,9 @@ scalar (float for numpy, a CasADi expression for CasADi) approximating the exact
   ±BIG (1e6), which soft-min/max treat as neutral or absorbing up to e^{−C·1e6}.
 - A one-element reduction is exact. The shift m is computed with exact min/max; the value is
   mathematically independent of it, so derivatives stay smooth.
+- Outside a box is the soft-max of the six outward face margins. With the weighted soft-max
+  every operator under-estimates, so a formula without negated spatial parts has smooth
+  robustness ≤ exact robustness.
 
 The semantics is written once (`_Smooth`) over a `Backend` whose values are column vectors
 (n × 1) and matrices (n × m): `NumpyBackend` and `CasadiBackend` implement the same ops.
@@ -313,9 +316,13 @@ class _Smooth:
             faces = []
             for j in range(3):
                 p = self.pos(f.drone, j, idx)
-                faces += [p - f.box.lo[j], f.box.hi[j] - p]
-            inside = self.smin(self.b.hstack(faces))
-            return inside if isinstance(f, InBox) else -inside
+                if isinstance(f, InBox):
+                    faces += [p - f.box.lo[j], f.box.hi[j] - p]
+                else:
+                    faces += [f.box.lo[j] - p, p - f.box.hi[j]]
+            m = self.b.hstack(faces)
+            # outside = OR of the six faces (for log-sum-exp this is −soft-min of the inside)
+            return self.smin(m) if isinstance(f, InBox) else self.smax(m)
         if isinstance(f, Distance):
             d = [self.pos(f.drone, j, idx) - self.pos(f.other, j, idx) for j in range(3)]
             return self.b.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) - f.radius

@@ -90,8 +90,12 @@ def test_smooth_approaches_exact_on_the_mission() -> None:
                 assert value == pytest.approx(np.sign(want) * BIG, rel=1e-6), name
             else:
                 assert value == pytest.approx(want, abs=1e-2), name
-        low = smooth_robustness(spec, sig, options=SmoothOptions.from_mission(m.smoothing))
+        # with the weighted soft-max every operator under-estimates
+        opts = SmoothOptions.from_mission(m.smoothing, MaxKind.WEIGHTED)
+        low = smooth_robustness(spec, sig, options=opts)
         assert low <= exact.robustness + 1e-9
+        for name, value in smooth_clauses(spec, data, NumpyBackend(), opts):
+            assert value <= exact.clause(name).robustness + 1e-9, name
 
 
 def test_casadi_expression_of_the_scheduled_spec() -> None:
@@ -108,3 +112,32 @@ def test_casadi_expression_of_the_scheduled_spec() -> None:
     grad = ca.Function("g", [flat], [ca.gradient(expr, flat)])
     g = np.array(grad(np.concatenate([sig.positions[d].ravel(order="F") for d in pos])))
     assert np.isfinite(g).all() and np.abs(g).sum() > 0
+
+
+def _has_not(f: object) -> bool:
+    from missionc.ir import stl
+
+    if isinstance(f, stl.Not):
+        return True
+    kids: tuple[object, ...] = ()
+    if isinstance(f, stl.And | stl.Or):
+        kids = f.children
+    elif isinstance(f, stl.Always | stl.Eventually):
+        kids = (f.child,)
+    elif isinstance(f, stl.Until):
+        kids = (f.left, f.right)
+    return any(_has_not(k) for k in kids)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_weighted_smooth_under_estimates_without_negation(seed: int) -> None:
+    r = random.Random(1000 + seed)
+    f = random_formula(r, 3)
+    while _has_not(f):
+        f = random_formula(r, 3)
+    sig = random_signals(np.random.default_rng(seed), n=r.randint(1, 20))
+    spec = Spec("m", 10.0, (Clause("a", f, ClauseKind.REQ),))
+    exact = float(np.clip(evaluate(spec, sig).robustness, -BIG, BIG))
+    for c in (1.0, 10.0):
+        opts = SmoothOptions(c, c, MaxKind.WEIGHTED)
+        assert smooth_robustness(spec, sig, options=opts) <= exact + 1e-6
