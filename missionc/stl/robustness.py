@@ -70,18 +70,6 @@ class SpecResult:
         return next(c for c in self.clauses if c.name == name)
 
 
-def _is_discrete(f: StlFormula) -> bool:
-    if isinstance(f, PayloadCmp | PlanEvent | Const):
-        return True
-    if isinstance(f, InBox | OutBox | Distance | Compare):
-        return False
-    if isinstance(f, Not | Always | Eventually):
-        return _is_discrete(f.child)
-    if isinstance(f, And | Or):
-        return all(_is_discrete(c) for c in f.children)
-    return _is_discrete(f.left) and _is_discrete(f.right)
-
-
 def _cmp(op: CmpOp, a: FloatArray, b: float) -> NDArray[np.bool_]:
     if op is CmpOp.LT:
         return a < b
@@ -110,25 +98,27 @@ class Evaluator:
         self._events: dict[PlanEvent, FloatArray] = {}
         self._pos_t: dict[str, FloatArray] = {}
         self._alive: dict[tuple[StlFormula, float], tuple[FloatArray, IntArray]] = {}
-        self._discrete: dict[int, bool] = {}
+        # keyed by node identity; the node is kept alive in the value so its id stays unique
+        self._discrete: dict[int, tuple[StlFormula, bool]] = {}
 
     # ------------------------------------------------------------------ helpers
-    def _disc(self, f: StlFormula) -> bool:
+    def is_discrete(self, f: StlFormula) -> bool:
         """Whether f reads only discrete data (cached by node identity)."""
-        key = id(f)
-        hit = self._discrete.get(key)
-        if hit is None:
-            if isinstance(f, PayloadCmp | PlanEvent | Const):
-                hit = True
-            elif isinstance(f, InBox | OutBox | Distance | Compare):
-                hit = False
-            elif isinstance(f, Not | Always | Eventually):
-                hit = self._disc(f.child)
-            elif isinstance(f, And | Or):
-                hit = all([self._disc(c) for c in f.children])
-            else:
-                hit = self._disc(f.left) and self._disc(f.right)
-            self._discrete[key] = hit
+        cached = self._discrete.get(id(f))
+        if cached is not None:
+            return cached[1]
+        hit: bool
+        if isinstance(f, PayloadCmp | PlanEvent | Const):
+            hit = True
+        elif isinstance(f, InBox | OutBox | Distance | Compare):
+            hit = False
+        elif isinstance(f, Not | Always | Eventually):
+            hit = self.is_discrete(f.child)
+        elif isinstance(f, And | Or):
+            hit = all([self.is_discrete(c) for c in f.children])
+        else:
+            hit = self.is_discrete(f.left) and self.is_discrete(f.right)
+        self._discrete[id(f)] = (f, hit)
         return hit
 
     def _take(self, arr: FloatArray, idx: IntArray) -> FloatArray:
@@ -234,7 +224,7 @@ class Evaluator:
         """Robustness of f at the sorted unique sample indices idx."""
         if idx.shape[0] == 0:
             return np.empty(0)
-        if self._disc(f) and not isinstance(f, PayloadCmp | PlanEvent | Const):
+        if self.is_discrete(f) and not isinstance(f, PayloadCmp | PlanEvent | Const):
             dense = self._dense.get(f)
             if dense is None:
                 dense = self._compute(f, self.full())
@@ -265,7 +255,7 @@ class Evaluator:
         return self.predicate(f, idx)
 
     def _cost(self, f: StlFormula) -> int:
-        if self._disc(f):
+        if self.is_discrete(f):
             return 0
         if isinstance(f, InBox | OutBox | Distance | Compare):
             return 1
@@ -297,7 +287,7 @@ class Evaluator:
         vals: FloatArray | None = None
         for c in sorted(f.children, key=self._cost):
             if pos is None:
-                if vals is None and contiguous and self._disc(c):
+                if vals is None and contiguous and self.is_discrete(c):
                     dense, alive = self._dense_alive(c, dead)
                     s0 = int(idx[0])
                     lo = int(np.searchsorted(alive, s0, side="left"))

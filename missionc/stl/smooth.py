@@ -53,7 +53,7 @@ from missionc.ir.stl import (
     StlFormula,
     Until,
 )
-from missionc.stl.robustness import Evaluator, _is_discrete
+from missionc.stl.robustness import Evaluator
 from missionc.stl.signals import Signals
 from missionc.stl.windows import sample_bounds
 
@@ -309,7 +309,7 @@ class _Smooth:
 
     def at(self, f: StlFormula, idx: IntArray) -> Any:
         """Smooth robustness of f at the sample indices idx, as an n × 1 backend vector."""
-        if _is_discrete(f):
+        if self.exact.is_discrete(f):
             vals = np.clip(self.exact.at(f, idx), -BIG, BIG)
             return self.b.const(vals)
         if isinstance(f, InBox | OutBox):
