@@ -137,12 +137,23 @@ def scenario(
 
 
 def _time(fn: object, repeat: int = 3) -> tuple[float, object]:
+    """Best wall time of `repeat` calls and the last result."""
     best, out = float("inf"), None
     for _ in range(repeat):
         start = time.perf_counter()
         out = fn()  # type: ignore[operator]
         best = min(best, time.perf_counter() - start)
     return best, out
+
+
+def _cpu(fn: object, repeat: int = 3) -> float:
+    """Best process CPU time of `repeat` calls (less sensitive to a loaded machine)."""
+    best = float("inf")
+    for _ in range(repeat):
+        start = time.process_time()
+        fn()  # type: ignore[operator]
+        best = min(best, time.process_time() - start)
+    return best
 
 
 def casadi_figures() -> dict[str, float]:
@@ -174,6 +185,7 @@ def main() -> None:
     mission, plan, sig = scenario()
     t_lower, spec = _time(lambda: lower(mission))
     t_eval, res = _time(lambda: evaluate(spec, sig))  # type: ignore[arg-type]
+    cpu_eval = _cpu(lambda: evaluate(spec, sig))  # type: ignore[arg-type]
     sched = lower_scheduled(mission, plan)
     t_sched, res_s = _time(lambda: evaluate(sched, sig))
     t_smooth, smooth = _time(lambda: smooth_robustness(sched, sig), repeat=1)
@@ -184,6 +196,7 @@ def main() -> None:
         "clauses": len(spec.clauses),  # type: ignore[attr-defined]
         "lower_s": round(t_lower, 4),
         "exact_phi_s": round(t_eval, 4),
+        "exact_phi_cpu_s": round(cpu_eval, 4),
         "exact_phi_robustness": round(res.robustness, 6),  # type: ignore[attr-defined]
         "exact_scheduled_s": round(t_sched, 4),
         "exact_scheduled_robustness": round(res_s.robustness, 6),  # type: ignore[attr-defined]
