@@ -164,6 +164,7 @@ class Evaluator:
         hit = self._pos_t.get(drone)
         if hit is None:
             hit = np.ascontiguousarray(self.s.position(drone).T)
+            hit.flags.writeable = False
             self._pos_t[drone] = hit
         return hit
 
@@ -203,6 +204,7 @@ class Evaluator:
         hit = self._events.get(f)
         if hit is None:
             hit = self._event_dense(f)
+            hit.flags.writeable = False  # cached: callers get read-only views
             self._events[f] = hit
         return hit
 
@@ -221,13 +223,14 @@ class Evaluator:
 
     # ------------------------------------------------------------------ evaluation
     def at(self, f: StlFormula, idx: IntArray) -> FloatArray:
-        """Robustness of f at the sorted unique sample indices idx."""
+        """Robustness of f at the sorted unique sample indices idx (may be a read-only view)."""
         if idx.shape[0] == 0:
             return np.empty(0)
         if self.is_discrete(f) and not isinstance(f, PayloadCmp | PlanEvent | Const):
             dense = self._dense.get(f)
             if dense is None:
                 dense = self._compute(f, self.full())
+                dense.flags.writeable = False  # cached: callers get read-only views
                 self._dense[f] = dense
             return self._take(dense, idx)
         return self._compute(f, idx)
