@@ -129,12 +129,33 @@ def flown_positions(
     return out
 
 
+def drop_linear_samples(
+    times: FloatArray, positions: Mapping[str, FloatArray], atol: float = 1e-9
+) -> tuple[FloatArray, dict[str, FloatArray]]:
+    """The same piecewise-linear paths on fewer samples: a sample is dropped when every drone
+    moves at constant velocity across it (zero second difference on the uniform grid), so the
+    straight segments between the kept samples are exactly the segments they replace and a
+    segment-exact safety check gives the same verdict."""
+    t = np.asarray(times, dtype=np.float64)
+    keep = np.zeros(t.shape[0], dtype=bool)
+    keep[[0, -1]] = True
+    for p in positions.values():
+        if p.shape[0] > 2:
+            bend = np.max(np.abs(p[2:] - 2.0 * p[1:-1] + p[:-2]), axis=1) > atol
+            keep[1:-1] |= bend
+    return t[keep], {name: np.asarray(p)[keep] for name, p in positions.items()}
+
+
 def check_flown(
     mission: Mission, times: FloatArray, positions: Mapping[str, FloatArray]
 ) -> list[Diagnostic]:
-    """MC501 for every safety finding on the autopilot paths (empty when they are safe)."""
+    """MC501 for every safety finding on the autopilot paths (empty when they are safe).
+
+    Positions are linear between samples (straight legs, holds, the ground); samples where no
+    drone bends are dropped before the check (`drop_linear_samples`), which is exact."""
     out: list[Diagnostic] = []
-    for d in check_safety(mission, times, positions):
+    t_kept, p_kept = drop_linear_samples(times, positions)
+    for d in check_safety(mission, t_kept, p_kept):
         out.append(
             Diagnostic(
                 "MC501",

@@ -13,6 +13,7 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from decimal import Decimal
+from functools import cache
 
 DEFAULT_DIGITS = 6
 """Decimals of a float in canonical JSON: micrometres, microseconds, micro-units."""
@@ -44,6 +45,11 @@ def fmt_fixed(x: float, digits: int) -> str:
     return text
 
 
+@cache
+def _key(key: str) -> str:
+    return json.dumps(key, ensure_ascii=False)
+
+
 def _encode(value: object, digits: int, out: list[str], indent: int | None, level: int) -> None:
     if value is None:
         out.append("null")
@@ -71,7 +77,7 @@ def _encode(value: object, digits: int, out: list[str], indent: int | None, leve
             if i:
                 out.append(",")
             _newline(out, indent, level + 1)
-            out.append(json.dumps(key, ensure_ascii=False))
+            out.append(_key(key))
             out.append(": " if indent is not None else ":")
             _encode(value[key], digits, out, indent, level + 1)
         _newline(out, indent, level)

@@ -31,7 +31,7 @@ from mcap.writer import CompressionType, IndexType, Writer
 from numpy.typing import NDArray
 
 from missionc.emit.autopilot import FleetSamples, SortieBuild
-from missionc.emit.canonical import canonical_json, e7_decimal
+from missionc.emit.canonical import canonical_json, e7_decimal, fmt_float
 from missionc.emit.geo import to_geodetic
 from missionc.ir.mission import Box, Mission, ObstacleKind
 from missionc.ir.plan import Plan
@@ -196,6 +196,29 @@ def _yaw(vel: FloatArray) -> FloatArray:
     return out
 
 
+def pose_message(t_ns: int, p: FloatArray, yaw: float) -> dict[str, object]:
+    """A foxglove.PoseInFrame at `p` heading `yaw` (rotation about the up axis)."""
+    return {
+        "timestamp": stamp(t_ns),
+        "frame_id": FRAME,
+        "pose": {
+            "position": _vec(p),
+            "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2), "w": math.cos(yaw / 2)},
+        },
+    }
+
+
+def pose_bytes(t_ns: int, p: FloatArray, yaw: float) -> bytes:
+    """`canonical_json(pose_message(...))`, written directly (there is one per sample)."""
+    f = fmt_float
+    sec, nsec = divmod(t_ns, 1_000_000_000)
+    return (
+        f'{{"frame_id":"{FRAME}","pose":{{"orientation":{{"w":{f(math.cos(yaw / 2))},'
+        f'"x":0.0,"y":0.0,"z":{f(math.sin(yaw / 2))}}},"position":{{"x":{f(p[0])},'
+        f'"y":{f(p[1])},"z":{f(p[2])}}}}},"timestamp":{{"nsec":{nsec},"sec":{sec}}}}}'
+    ).encode()
+
+
 def _box_arrays(boxes: list[Box]) -> tuple[FloatArray, FloatArray]:
     return (
         np.asarray([b.lo for b in boxes], dtype=np.float64).reshape(-1, 3),
@@ -266,20 +289,7 @@ def _messages(
         topic = f"/drones/{d}/pose"
         for k in range(len(t)):
             tn = ns(float(t[k]))
-            msg = {
-                "timestamp": stamp(tn),
-                "frame_id": FRAME,
-                "pose": {
-                    "position": _vec(s.pos[k]),
-                    "orientation": {
-                        "x": 0.0,
-                        "y": 0.0,
-                        "z": math.sin(yaw[k] / 2),
-                        "w": math.cos(yaw[k] / 2),
-                    },
-                },
-            }
-            msgs.append((tn, topic, canonical_json(msg)))
+            msgs.append((tn, topic, pose_bytes(tn, s.pos[k], float(yaw[k]))))
         lat, lon, alt = to_geodetic(mission.origin, pos_c[d])
         payload = payload_signal(mission, plan, d, t[coarse])
         speed = np.linalg.norm(s.vel[coarse], axis=1)

@@ -60,3 +60,44 @@ def test_canonical_number_forms() -> None:
         pass
     else:
         raise AssertionError("NaN must be refused")
+
+
+def test_fast_pose_encoding_equals_canonical_json() -> None:
+    import numpy as np
+
+    from missionc.emit.mcap_log import pose_bytes, pose_message
+
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        p = rng.normal(scale=100.0, size=3)
+        yaw = float(rng.uniform(-4, 4))
+        tn = int(rng.integers(0, 10**13))
+        assert pose_bytes(tn, p, yaw) == canonical_json(pose_message(tn, p, yaw))
+    assert pose_bytes(0, np.zeros(3), 0.0) == canonical_json(pose_message(0, np.zeros(3), 0.0))
+
+
+def test_dropping_linear_samples_keeps_the_safety_verdict() -> None:
+    import numpy as np
+
+    from missionc.emit.autopilot import (
+        build_sorties,
+        drop_linear_samples,
+        flown_positions,
+        sample_fleet,
+    )
+    from missionc.verify.safety import check_safety
+
+    for tol in (0.25, 5.0):
+        m, p, t, _v = S.build(drones=("d1", "d2", "d3"), tolerance=tol)
+        fleet = sample_fleet(m, t)
+        builds, _ = build_sorties(m, p, fleet)
+        flown = flown_positions(fleet, builds)
+        t_k, p_k = drop_linear_samples(fleet.times, flown)
+        assert len(t_k) < 0.5 * len(fleet.times)
+        full = [(d.code, d.span) for d in check_safety(m, fleet.times, flown)]
+        kept = [(d.code, d.span) for d in check_safety(m, t_k, p_k)]
+        assert full == kept  # same findings (reported depths are per segment)
+        # Every dropped sample lies on the straight segment between its kept neighbours.
+        for name, path in flown.items():
+            back = np.column_stack([np.interp(fleet.times, t_k, p_k[name][:, a]) for a in range(3)])
+            assert np.max(np.abs(back - path)) < 1e-6
