@@ -24,31 +24,26 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.ir.formula import ArithOp, CmpOp, SignalKind
 from missionc.ir.stl import (
     Always,
     And,
-    Bin,
     Clause,
     Compare,
     Const,
     Distance,
-    EventKind,
     Eventually,
     InBox,
     Not,
-    Num,
     Or,
     OutBox,
     PayloadCmp,
     PlanEvent,
-    SExpr,
-    Sig,
     Spec,
     StlFormula,
     Until,
 )
 from missionc.ir.verdict import ClauseResult
+from missionc.stl.predicates import Sampler, drone_of
 from missionc.stl.signals import Signals
 from missionc.stl.windows import sample_bounds, sliding_max, sliding_min, until_unbounded
 
@@ -70,33 +65,15 @@ class SpecResult:
         return next(c for c in self.clauses if c.name == name)
 
 
-def _cmp(op: CmpOp, a: FloatArray, b: float) -> NDArray[np.bool_]:
-    if op is CmpOp.LT:
-        return a < b
-    if op is CmpOp.LE:
-        return a <= b
-    if op is CmpOp.GT:
-        return a > b
-    return a >= b
-
-
-def _bool(mask: NDArray[np.bool_]) -> FloatArray:
-    return np.where(mask, np.inf, -np.inf)
-
-
-class Evaluator:
+class Evaluator(Sampler):
     """Exact robustness of formulas on one `Signals`, at arbitrary sample indices.
 
     `at(f, idx)` → values at the sorted unique indices `idx`; `trace(f, k)` → (value, critical
     sample, drone). Dense results of discrete subformulas are cached by value."""
 
     def __init__(self, signals: Signals) -> None:
-        self.s = signals
-        self.k = signals.n_samples
-        self.ts = signals.sample_period
+        super().__init__(signals)
         self._dense: dict[StlFormula, FloatArray] = {}
-        self._events: dict[PlanEvent, FloatArray] = {}
-        self._pos_t: dict[str, FloatArray] = {}
         self._alive: dict[tuple[StlFormula, float], tuple[FloatArray, IntArray]] = {}
         # keyed by node identity; the node is kept alive in the value so its id stays unique
         self._discrete: dict[int, tuple[StlFormula, bool]] = {}
@@ -121,106 +98,6 @@ class Evaluator:
         self._discrete[id(f)] = (f, hit)
         return hit
 
-    def _take(self, arr: FloatArray, idx: IntArray) -> FloatArray:
-        n = idx.shape[0]
-        if n and int(idx[-1]) - int(idx[0]) + 1 == n:
-            return arr[int(idx[0]) : int(idx[-1]) + 1]
-        return arr[idx]
-
-    def full(self) -> IntArray:
-        return np.arange(self.k, dtype=np.int64)
-
-    # ------------------------------------------------------------------ values
-    def expr(self, e: SExpr, idx: IntArray) -> FloatArray:
-        if isinstance(e, Num):
-            return np.full(idx.shape[0], e.value)
-        if isinstance(e, Sig):
-            return self.signal(e, idx)
-        a, b = self.expr(e.left, idx), self.expr(e.right, idx)
-        if e.op is ArithOp.ADD:
-            return a + b
-        if e.op is ArithOp.SUB:
-            return a - b
-        return a * b
-
-    def signal(self, sig: Sig, idx: IntArray) -> FloatArray:
-        k = sig.kind
-        if k is SignalKind.DIST:
-            p = self._take(self.s.position(sig.drones[0]), idx)
-            q = self._take(self.s.position(sig.drones[1]), idx)
-            dist: FloatArray = np.sqrt(np.sum((p - q) ** 2, axis=1))
-            return dist
-        axis = {"x": 0, "y": 1, "z": 2, "vx": 0, "vy": 1, "vz": 2}
-        if k in (SignalKind.X, SignalKind.Y, SignalKind.Z):
-            return self._take(self.s.position(sig.drones[0]), idx)[:, axis[k.value]].copy()
-        v = self._take(self.s.velocity(sig.drones[0]), idx)
-        if k is SignalKind.SPEED:
-            speed: FloatArray = np.sqrt(np.sum(v**2, axis=1))
-            return speed
-        return v[:, axis[k.value]].copy()
-
-    def _axes(self, drone: str) -> FloatArray:
-        """Positions of a drone as a contiguous [3, K] array (cached)."""
-        hit = self._pos_t.get(drone)
-        if hit is None:
-            hit = np.ascontiguousarray(self.s.position(drone).T)
-            hit.flags.writeable = False
-            self._pos_t[drone] = hit
-        return hit
-
-    def box_margin(self, drone: str, lo: FloatArray, hi: FloatArray, idx: IntArray) -> FloatArray:
-        axes = self._axes(drone)
-        n = idx.shape[0]
-        if n and int(idx[-1]) - int(idx[0]) + 1 == n:
-            p = axes[:, int(idx[0]) : int(idx[-1]) + 1]
-        else:
-            p = axes[:, idx]
-        out: FloatArray = np.minimum(p[0] - lo[0], hi[0] - p[0])
-        for j in (1, 2):
-            np.minimum(out, p[j] - lo[j], out=out)
-            np.minimum(out, hi[j] - p[j], out=out)
-        return out
-
-    def predicate(self, f: StlFormula, idx: IntArray) -> FloatArray:
-        if isinstance(f, InBox | OutBox):
-            m = self.box_margin(f.drone, np.asarray(f.box.lo), np.asarray(f.box.hi), idx)
-            return m if isinstance(f, InBox) else -m
-        if isinstance(f, Distance):
-            p = self._take(self.s.position(f.drone), idx)
-            q = self._take(self.s.position(f.other), idx)
-            out: FloatArray = np.sqrt(np.sum((p - q) ** 2, axis=1)) - f.radius
-            return out
-        if isinstance(f, Compare):
-            diff = self.expr(f.left, idx) - self.expr(f.right, idx)
-            return diff if f.op in (CmpOp.GT, CmpOp.GE) else -diff
-        if isinstance(f, Const):
-            return np.full(idx.shape[0], np.inf if f.value else -np.inf)
-        if isinstance(f, PayloadCmp):
-            return _bool(_cmp(f.op, self._take(self.s.payload_of(f.drone), idx), f.value))
-        assert isinstance(f, PlanEvent)
-        return self._take(self._event(f), idx)
-
-    def _event(self, f: PlanEvent) -> FloatArray:
-        hit = self._events.get(f)
-        if hit is None:
-            hit = self._event_dense(f)
-            hit.flags.writeable = False  # cached: callers get read-only views
-            self._events[f] = hit
-        return hit
-
-    def _event_dense(self, f: PlanEvent) -> FloatArray:
-        if f.kind is EventKind.DONE:
-            t = self.s.times
-            return _bool(t >= self.s.finish.get(f.drone, 0.0) - 1e-9 * max(1.0, float(t[-1])))
-        pay = self.s.payload_of(f.drone)
-        nxt = np.append(pay[1:], pay[-1])
-        if f.kind is EventKind.INSTALL:
-            mask = nxt == pay - 1.0
-        else:
-            mask = nxt > pay
-        mask[-1] = False
-        return _bool(mask)
-
     # ------------------------------------------------------------------ evaluation
     def at(self, f: StlFormula, idx: IntArray) -> FloatArray:
         """Robustness of f at the sorted unique sample indices idx (may be a read-only view)."""
@@ -232,7 +109,7 @@ class Evaluator:
                 dense = self._compute(f, self.full())
                 dense.flags.writeable = False  # cached: callers get read-only views
                 self._dense[f] = dense
-            return self._take(dense, idx)
+            return self.take(dense, idx)
         return self._compute(f, idx)
 
     def _dense_alive(self, f: StlFormula, dead: float) -> tuple[FloatArray, IntArray]:
@@ -410,7 +287,7 @@ class Evaluator:
         if isinstance(f, Until):
             return self._trace_until(f, k)
         value = float(self.predicate(f, np.array([k], dtype=np.int64))[0])
-        return value, k, _drone_of(f)
+        return value, k, drone_of(f)
 
     def _trace_until(self, f: Until, k: int) -> tuple[float, int, str | None]:
         ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
@@ -427,25 +304,6 @@ class Evaluator:
             return self.trace(f.right, k + j)
         i = int(np.argmin(phi[:j]))
         return self.trace(f.left, k + i)
-
-
-def _drone_of(f: StlFormula) -> str | None:
-    if isinstance(f, InBox | OutBox | Distance | PayloadCmp | PlanEvent):
-        return f.drone
-    if isinstance(f, Compare):
-        for e in (f.left, f.right):
-            d = _expr_drone(e)
-            if d is not None:
-                return d
-    return None
-
-
-def _expr_drone(e: SExpr) -> str | None:
-    if isinstance(e, Sig):
-        return e.drones[0]
-    if isinstance(e, Bin):
-        return _expr_drone(e.left) or _expr_drone(e.right)
-    return None
 
 
 def evaluate_clause(clause: Clause, ev: Evaluator) -> ClauseResult:
