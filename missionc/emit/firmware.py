@@ -28,6 +28,8 @@ class FirmwareProfile:
     home_row: bool
     accepted: tuple[tuple[int, frozenset[int]], ...]
     max_items: int
+    whole_second_holds: bool = False
+    min_speed: float = 0.0
 
     def frames_for(self, command: int) -> frozenset[int] | None:
         """Frames accepted for `command`, or None when the firmware rejects the command."""
@@ -59,6 +61,10 @@ ARDUPILOT = FirmwareProfile(
     ),
     # A conservative limit: boards without an SD card keep missions in about 16 kB.
     max_items=700,
+    # AP_Mission keeps a NAV_WAYPOINT's hold (param1) in a 16-bit integer of seconds, and
+    # AC_WPNav ignores horizontal speeds below WPNAV_WP_SPEED_MIN (20 cm/s).
+    whole_second_holds=True,
+    min_speed=0.2,
 )
 
 PX4 = FirmwareProfile(
@@ -115,6 +121,34 @@ def validate_items(
                     f"{label}: {name} rejects {item_summary(item)}; frames accepted: {allowed}",
                     item.span,
                     _hint(item, profile),
+                )
+            )
+        if (
+            profile.whole_second_holds
+            and item.command == Cmd.NAV_WAYPOINT
+            and math.isfinite(item.params[0])
+            and item.params[0] != math.floor(item.params[0])
+        ):
+            out.append(
+                Diagnostic(
+                    "MC502",
+                    f"{label}: {name} keeps a waypoint hold in whole seconds; "
+                    f"{item.params[0]:g} s would be cut to {math.floor(item.params[0])} s",
+                    item.span,
+                    "wait with NAV_DELAY (93), which takes fractional seconds",
+                )
+            )
+        if (
+            item.command == Cmd.DO_CHANGE_SPEED
+            and math.isfinite(item.params[1])
+            and 0.0 < item.params[1] < profile.min_speed
+        ):
+            out.append(
+                Diagnostic(
+                    "MC502",
+                    f"{label}: {name} ignores speeds below {profile.min_speed:g} m/s "
+                    f"(asked {item.params[1]:g} m/s)",
+                    item.span,
                 )
             )
         if not all(math.isfinite(p) for p in (*item.params, item.alt)):

@@ -6,12 +6,14 @@ and the firmware profile. Output: a `SortieMission`: home position, the items in
 it, i.e. through the transmitted (quantised) coordinates.
 
 Item order: [NAV_DELAY until the planned take-off], NAV_TAKEOFF above the pad, then per
-waypoint [DO_CHANGE_SPEED when the leg speed changes] NAV_WAYPOINT (param1 = hold), with a
-DO_GRIPPER release after each target hold, and NAV_LAND at the landing spot.
+waypoint [DO_CHANGE_SPEED when the leg speed changes] NAV_WAYPOINT (param1 = hold; on
+ArduPilot, which keeps holds in whole seconds, a fractional hold is a NAV_DELAY after the
+waypoint), with a DO_GRIPPER release after each target hold, and NAV_LAND at the landing spot.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +30,7 @@ from missionc.emit.items import (
 from missionc.emit.waypoints import NodeKind, SortiePath, with_positions
 from missionc.ir.mission import AltitudeMode, Mission
 from missionc.ir.plan import Sortie
+from missionc.ir.span import Span
 
 SPEED_DECIMALS = 2
 HOLD_DECIMALS = 2
@@ -96,16 +99,10 @@ def build_sortie(
         )
 
     items: list[MissionItem] = []
-    delay = round(sortie.takeoff - start_time, HOLD_DECIMALS)
-    if exp.nav_delay and delay > 0:
+    wait = round(sortie.takeoff - start_time, HOLD_DECIMALS)
+    if exp.nav_delay and wait > 0:
         items.append(
-            MissionItem(
-                int(Cmd.NAV_DELAY),
-                int(Frame.MISSION),
-                (delay, -1.0, -1.0, -1.0),
-                what=f"wait for take-off at t = {sortie.takeoff:g} s",
-                span=drone_span,
-            )
+            _delay_item(wait, f"wait for take-off at t = {sortie.takeoff:g} s", drone_span)
         )
     nodes = flown.nodes
     items.append(nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"))
@@ -129,8 +126,14 @@ def build_sortie(
             )
             speed_now = speed
         hold = round(node.hold, HOLD_DECIMALS)
+        # A fractional wait on a firmware that keeps waypoint holds in whole seconds is a
+        # NAV_DELAY after the waypoint instead (it takes fractional seconds).
+        delay = profile.whole_second_holds and hold != math.floor(hold)
+        p1 = 0.0 if delay else hold
         if node.kind is NodeKind.HOLD:
-            items.append(nav(Cmd.NAV_WAYPOINT, i, hold, f"hold at {node.target}", node.target))
+            items.append(nav(Cmd.NAV_WAYPOINT, i, p1, f"hold at {node.target}", node.target))
+            if delay:
+                items.append(_delay_item(hold, f"hold at {node.target}", drone_span))
             items.append(
                 MissionItem(
                     int(Cmd.DO_GRIPPER),
@@ -142,7 +145,9 @@ def build_sortie(
             )
         else:
             what = "above the landing spot" if node.kind is NodeKind.PRELAND else "waypoint"
-            items.append(nav(Cmd.NAV_WAYPOINT, i, hold, what))
+            items.append(nav(Cmd.NAV_WAYPOINT, i, p1, what))
+            if delay:
+                items.append(_delay_item(hold, f"wait {hold:g} s", drone_span))
     return SortieMission(
         drone=sortie.drone,
         sortie=sortie.index,
@@ -152,6 +157,16 @@ def build_sortie(
         items=tuple(items),
         flown=flown,
         start_time=start_time,
+    )
+
+
+def _delay_item(seconds: float, what: str, span: Span) -> MissionItem:
+    return MissionItem(
+        int(Cmd.NAV_DELAY),
+        int(Frame.MISSION),
+        (seconds, -1.0, -1.0, -1.0),
+        what=what,
+        span=span,
     )
 
 

@@ -27,8 +27,8 @@ from missionc.ir.plan import Sortie
 
 FloatArray = NDArray[np.float64]
 
-MIN_LEG_SPEED = 0.1
-"""m/s: slowest leg speed an autopilot is asked for (ArduPilot's WPNAV_SPEED minimum)."""
+MIN_LEG_SPEED = 0.2
+"""m/s: slowest leg speed an autopilot is asked for (ArduPilot ignores slower speeds)."""
 MIN_TAKEOFF_CLIMB = 0.5
 """m: the take-off item climbs at least this much above the pad."""
 

@@ -75,7 +75,32 @@ def test_nav_delay_keeps_plan_timing() -> None:
     assert builds[("d2", 0)].mission.items[0].command == Cmd.NAV_TAKEOFF  # take-off at t = 0
     m2, *_ = S.build(nav_delay=False)
     builds2, _ = build_sorties(m2, p, sample_fleet(m2, t))
-    assert all(it.command != Cmd.NAV_DELAY for b in builds2.values() for it in b.mission.items)
+    for b in builds2.values():
+        assert b.mission.items[0].command == Cmd.NAV_TAKEOFF
+        assert not any(it.what.startswith("wait for take-off") for it in b.mission.items)
+
+
+def test_ardupilot_holds_are_whole_seconds_or_nav_delays() -> None:
+    """AP_Mission keeps a waypoint hold in whole seconds: fractional waits become NAV_DELAY."""
+    for fw in (Firmware.ARDUPILOT, Firmware.PX4):
+        m, p, t, _v = S.build(firmware=fw)
+        builds, _ = build_sorties(m, p, sample_fleet(m, t))
+        fractional = 0
+        for b in builds.values():
+            items = b.mission.items
+            for i, it in enumerate(items):
+                if it.command != Cmd.NAV_WAYPOINT:
+                    continue
+                node_hold = it.params[0]
+                if i + 1 < len(items) and items[i + 1].command == Cmd.NAV_DELAY:
+                    assert fw is Firmware.ARDUPILOT and node_hold == 0.0
+                    node_hold = items[i + 1].params[0]
+                    fractional += 1
+                if fw is Firmware.ARDUPILOT:
+                    assert it.params[0] == int(it.params[0])
+            speeds = [it.params[1] for it in items if it.command == Cmd.DO_CHANGE_SPEED]
+            assert min(speeds) >= 0.2
+        assert (fractional > 0) == (fw is Firmware.ARDUPILOT)
 
 
 def test_holds_and_releases_at_every_target() -> None:
@@ -175,3 +200,11 @@ def test_relative_altitudes_are_above_the_pad() -> None:
     land = items[-1]
     assert land.command == Cmd.NAV_LAND and abs(land.alt) < 0.01
     assert np.isclose(builds[("d1", 0)].mission.home_alt_amsl, 20.5)
+
+
+def test_ardupilot_rules_on_holds_and_speeds() -> None:
+    frac = [MissionItem(int(Cmd.NAV_WAYPOINT), 3, (2.5, 0, 0, 0), 1, 1, 5.0)]
+    slow = [MissionItem(int(Cmd.DO_CHANGE_SPEED), 2, (1.0, 0.1, -1.0, 0.0))]
+    assert [d.code for d in validate_items(frac + slow, ARDUPILOT, "x")] == ["MC502", "MC502"]
+    assert "NAV_DELAY" in (validate_items(frac, ARDUPILOT, "x")[0].hint or "")
+    assert validate_items(frac + slow, PX4, "x") == []
