@@ -1,0 +1,199 @@
+"""The column/row layout of the assignment master problem (shared by the LP and the MIP).
+
+Input: a `TripPool` (trips, with ferries appended as trips of no target), the `Geometry`
+and the objective. Output: a `Layout` that gives, for a set of chosen (trip, drone) pairs,
+the sparse matrix, bounds and costs of the master problem, and the reduced costs of every
+(trip, drone) pair from row duals.
+
+Rows: cover_j (= 1), flow_{d,node} (out − in = [node = start] − [node = home]),
+used_d (w_d − Σ x ≤ 0), span_d (Σ (τ + R) x − R w_d − M ≤ 0), and with a balance bound
+L_d = Σ dist x and L_d − L_e − σ ≤ balance for active drones d ≠ e.
+Columns: x_{r,d} binary, w_d binary, M ∈ [0, horizon] (periods), L_d ≥ 0, σ ≥ 0, and the
+LP-only cover slacks art_j with a large cost.
+Objective: Σ dist x (+ penalty σ), or, when `makespan`, the integer M alone (periods): the
+makespan objective is lexicographic, M first, then the distance with M fixed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.assign.trips import Geometry, TripPool
+
+IntArray = NDArray[np.int64]
+FloatArray = NDArray[np.float64]
+
+ART_COST = 1e7
+BALANCE_PENALTY = 10.0
+
+
+def with_ferries(pool: TripPool, geo: Geometry) -> TripPool:
+    """The pool with one no-target trip per ordered pair (station, other node) appended."""
+    n_nodes = len(geo.node_names)
+    pairs = [(s, e) for s in range(geo.n_stations) for e in range(n_nodes) if s != e]
+    s = np.array([p[0] for p in pairs], dtype=np.int64)
+    e = np.array([p[1] for p in pairs], dtype=np.int64)
+    width = pool.targets.shape[1]
+    tg = np.full((len(pairs), width), -1, dtype=np.int64)
+    time = np.zeros((geo.t_st.shape[0], len(pairs)), dtype=np.int64)
+    for d in range(geo.t_st.shape[0]):
+        time[d] = geo.t_sn[d][s, e] if len(pairs) else 0
+    return TripPool(
+        np.vstack([pool.targets, tg]),
+        np.concatenate([pool.size, np.zeros(len(pairs), dtype=np.int64)]),
+        np.concatenate([pool.start, s]),
+        np.concatenate([pool.end, e]),
+        np.concatenate([pool.dist, geo.sn[s, e] if len(pairs) else np.zeros(0)]),
+        np.hstack([pool.time, time]),
+        pool.complete,
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class Layout:
+    """Row and fixed-column indices of the master problem."""
+
+    pool: TripPool
+    geo: Geometry
+    n_targets: int
+    n_drones: int
+    n_nodes: int
+    makespan: bool
+    period: float
+    balance: float | None
+    active: tuple[int, ...]
+    usable: NDArray[np.bool_]
+
+    # rows
+    @property
+    def r_flow(self) -> int:
+        return self.n_targets
+
+    @property
+    def r_used(self) -> int:
+        return self.r_flow + self.n_drones * self.n_nodes
+
+    @property
+    def r_span(self) -> int:
+        return self.r_used + self.n_drones
+
+    @property
+    def r_len(self) -> int:
+        return self.r_span + self.n_drones
+
+    @property
+    def bal_pairs(self) -> list[tuple[int, int]]:
+        if self.balance is None:
+            return []
+        return [(a, b) for a in self.active for b in self.active if a != b]
+
+    @property
+    def n_rows(self) -> int:
+        extra = self.n_drones + len(self.bal_pairs) if self.balance is not None else 0
+        return self.r_len + extra
+
+    def row_bounds(self) -> tuple[FloatArray, FloatArray]:
+        lo = np.full(self.n_rows, -np.inf)
+        hi = np.zeros(self.n_rows)
+        lo[: self.n_targets] = 1.0
+        hi[: self.n_targets] = 1.0
+        b = np.zeros((self.n_drones, self.n_nodes))
+        for d in range(self.n_drones):
+            b[d, self.geo.start[d]] += 1.0
+            b[d, self.geo.home[d]] -= 1.0
+        lo[self.r_flow : self.r_used] = b.ravel()
+        hi[self.r_flow : self.r_used] = b.ravel()
+        if self.balance is not None:
+            lo[self.r_len : self.r_len + self.n_drones] = 0.0
+            hi[self.r_len + self.n_drones :] = self.balance
+        return lo, hi
+
+    def cost(self, r: IntArray) -> FloatArray:
+        """Costs of trips r: their distance, or 0 when minimising the makespan M."""
+        w = 0.0 if self.makespan else 1.0
+        return np.asarray(w * self.pool.dist[r], dtype=np.float64)
+
+    def trip_entries(self, r: int, d: int) -> tuple[list[int], list[float]]:
+        """Rows and coefficients of column x_{r,d}."""
+        p, g = self.pool, self.geo
+        rows = [int(j) for j in p.targets[r] if j >= 0]
+        vals = [1.0] * len(rows)
+        s, e = int(p.start[r]), int(p.end[r])
+        if s != e:
+            rows += [self.r_flow + d * self.n_nodes + s, self.r_flow + d * self.n_nodes + e]
+            vals += [1.0, -1.0]
+        rows += [self.r_used + d, self.r_span + d]
+        vals += [-1.0, float(p.time[d, r] + g.refill)]
+        if self.balance is not None:
+            rows.append(self.r_len + d)
+            vals.append(-float(p.dist[r]))
+        return rows, vals
+
+    def fixed_columns(self) -> list[tuple[str, list[int], list[float], float, float, float, bool]]:
+        """(name, rows, coefs, cost, lower, upper, integer) of w_d, M, L_d, σ."""
+        out: list[tuple[str, list[int], list[float], float, float, float, bool]] = []
+        for d in range(self.n_drones):
+            out.append(
+                (
+                    f"w[{d}]",
+                    [self.r_used + d, self.r_span + d],
+                    [1.0, -float(self.geo.refill)],
+                    0.0,
+                    0.0,
+                    1.0,
+                    True,
+                )
+            )
+        out.append(
+            (
+                "M",
+                [self.r_span + d for d in range(self.n_drones)],
+                [-1.0] * self.n_drones,
+                1.0 if self.makespan else 0.0,
+                0.0,
+                float(self.geo.horizon),
+                self.makespan,
+            )
+        )
+        if self.balance is not None:
+            base = self.r_len + self.n_drones
+            pairs = self.bal_pairs
+            for d in range(self.n_drones):
+                rows, vals = [self.r_len + d], [1.0]
+                for k, (a, b) in enumerate(pairs):
+                    if a == d:
+                        rows.append(base + k)
+                        vals.append(1.0)
+                    elif b == d:
+                        rows.append(base + k)
+                        vals.append(-1.0)
+                out.append((f"L[{d}]", rows, vals, 0.0, 0.0, np.inf, False))
+            out.append(
+                (
+                    "sigma",
+                    [base + k for k in range(len(pairs))],
+                    [-1.0] * len(pairs),
+                    BALANCE_PENALTY,
+                    0.0,
+                    np.inf,
+                    False,
+                )
+            )
+        return out
+
+    def reduced_costs(self, d: int, y: FloatArray) -> FloatArray:
+        """Reduced cost of x_{r,d} for every trip r, from row duals y (c − Aᵀy)."""
+        p, g = self.pool, self.geo
+        pi = np.append(y[: self.n_targets], 0.0)
+        tg = np.where(p.targets >= 0, p.targets, self.n_targets)
+        mu = y[self.r_flow + d * self.n_nodes : self.r_flow + (d + 1) * self.n_nodes]
+        rc = self.cost(np.arange(len(p))) - pi[tg].sum(axis=1)
+        rc -= np.where(p.start != p.end, mu[p.start] - mu[p.end], 0.0)
+        rc += y[self.r_used + d]
+        rc -= (p.time[d] + g.refill) * y[self.r_span + d]
+        if self.balance is not None:
+            rc += p.dist * y[self.r_len + d]
+        return np.where(self.usable[d], rc, np.inf)

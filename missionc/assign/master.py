@@ -1,0 +1,371 @@
+"""The assignment master problem: column generation on the LP, then a Pyomo MIP on HiGHS.
+
+Input: a `Layout` (pool of trips with ferries, geometry, objective). Output: a
+`MasterResult`: the (trip, drone) pairs chosen, the objective, a proven lower bound over the
+whole pool, and the status.
+
+1. LP column generation (highspy, warm-started): start from cover slacks and the cheapest
+   trip per target, price every (trip, drone) pair in numpy, add the most negative ones,
+   until none is negative; the LP value is then a lower bound over the pool.
+2. MIP (Pyomo, HiGHS, threads = 1, seed 0) over the generated columns, with lazily added
+   connectivity cuts (a drone's sorties must chain from its start station): an upper bound.
+3. Reduced-cost fixing: every pair with reduced cost ≤ UB − LB may be in a better plan; when
+   those are few enough, a last MIP over them proves optimality over the pool.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import highspy
+import numpy as np
+import pyomo.environ as pyo
+from numpy.typing import NDArray
+from pyomo.contrib.solver.common.results import SolutionStatus, TerminationCondition
+from pyomo.contrib.solver.solvers.highs import Highs
+
+from missionc.assign.columns import ART_COST, Layout
+
+IntArray = NDArray[np.int64]
+FloatArray = NDArray[np.float64]
+
+MAX_NEW_PER_DRONE = 400
+MAX_CG_ROUNDS = 400
+MAX_FIXED_COLUMNS = 60_000
+SEED = 0
+
+
+@dataclass(frozen=True, slots=True)
+class MasterResult:
+    """`chosen[d]` lists trip indices of drone d (sorted). `status` is one of "optimal",
+    "gap_limit", "time_limit", "infeasible", "error". `certified` says whether `bound`
+    holds over the whole pool (CG converged)."""
+
+    chosen: tuple[tuple[int, ...], ...]
+    objective: float
+    bound: float
+    status: str
+    certified: bool
+    lp_bound: float
+    n_columns: int
+    cg_rounds: int
+
+
+@contextlib.contextmanager
+def _quiet() -> Iterator[None]:
+    """Silence the HiGHS banner written to the C-level stdout."""
+    try:
+        fd = os.dup(1)
+    except OSError:
+        yield
+        return
+    with open(os.devnull, "w") as null:
+        os.dup2(null.fileno(), 1)
+        try:
+            with contextlib.redirect_stdout(io.StringIO()):
+                yield
+        finally:
+            os.dup2(fd, 1)
+            os.close(fd)
+
+
+def _highs_lp(layout: Layout) -> highspy.Highs:
+    with _quiet():
+        h = highspy.Highs()  # type: ignore[no-untyped-call]
+        h.setOptionValue("output_flag", False)
+    h.setOptionValue("threads", 1)
+    h.setOptionValue("random_seed", SEED)
+    lo, hi = layout.row_bounds()
+    inf = highspy.kHighsInf
+    h.addRows(
+        layout.n_rows,
+        np.where(np.isinf(lo), -inf, lo),
+        np.where(np.isinf(hi), inf, hi),
+        0,
+        np.zeros(0, dtype=np.int32),
+        np.zeros(0, dtype=np.int32),
+        np.zeros(0),
+    )
+    return h
+
+
+def _add_cols(
+    h: highspy.Highs, cols: list[tuple[list[int], list[float], float, float, float]]
+) -> None:
+    if not cols:
+        return
+    starts: list[int] = []
+    idx: list[int] = []
+    val: list[float] = []
+    for rows, vals, *_ in cols:
+        starts.append(len(idx))
+        idx += rows
+        val += vals
+    inf = highspy.kHighsInf
+    h.addCols(
+        len(cols),
+        np.array([c[2] for c in cols]),
+        np.array([c[3] for c in cols]),
+        np.array([min(c[4], inf) for c in cols]),
+        len(idx),
+        np.array(starts, dtype=np.int32),
+        np.array(idx, dtype=np.int32),
+        np.array(val, dtype=np.float64),
+    )
+
+
+def column_generation(layout: Layout) -> tuple[list[tuple[int, int]], float, FloatArray, bool, int]:
+    """Solve the LP over the pool. Returns the generated (trip, drone) pairs, the LP value,
+    the final row duals, whether pricing converged, and the number of rounds."""
+    h = _highs_lp(layout)
+    fixed = layout.fixed_columns()
+    _add_cols(h, [(r, v, c, lo, hi) for _, r, v, c, lo, hi, _ in fixed])
+    _add_cols(h, [([j], [1.0], ART_COST, 0.0, np.inf) for j in range(layout.n_targets)])
+    pairs: list[tuple[int, int]] = []
+    have: set[tuple[int, int]] = set()
+    cost = layout.cost(np.arange(len(layout.pool)))
+    # seed: every ferry for every drone, and per target its cheapest trip for each drone
+    seed: list[tuple[int, int]] = []
+    p = layout.pool
+    for d in range(layout.n_drones):
+        ok = np.nonzero(layout.usable[d])[0]
+        seed += [(int(r), d) for r in ok[p.size[ok] == 0]]
+        trips = ok[p.size[ok] > 0]
+        if trips.size:
+            per = cost[trips] / p.size[trips]
+            for j in range(layout.n_targets):
+                has = trips[(p.targets[trips] == j).any(axis=1)]
+                if has.size:
+                    seed.append((int(has[np.argmin(per[np.searchsorted(trips, has)])]), d))
+    rounds, converged, y = 0, False, np.zeros(layout.n_rows)
+    new = sorted(set(seed))
+    value = np.inf
+    while rounds < MAX_CG_ROUNDS:
+        for r, d in new:
+            if (r, d) not in have:
+                have.add((r, d))
+                pairs.append((r, d))
+        _add_cols(h, [(*layout.trip_entries(r, d), float(cost[r]), 0.0, 1.0) for r, d in new])
+        h.run()
+        if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+            break
+        rounds += 1
+        value = float(h.getInfo().objective_function_value)
+        y = np.array(h.getSolution().row_dual, dtype=np.float64)
+        new = []
+        for d in range(layout.n_drones):
+            rc = layout.reduced_costs(d, y)
+            neg = np.nonzero(rc < -1e-7)[0]
+            if neg.size:
+                best = neg[np.lexsort((neg, rc[neg]))][:MAX_NEW_PER_DRONE]
+                new += [(int(r), d) for r in best if (int(r), d) not in have]
+        if not new:
+            converged = True
+            break
+    return pairs, value, y, converged, rounds
+
+
+@dataclass
+class _Mip:
+    model: pyo.ConcreteModel
+    pairs: list[tuple[int, int]]
+    n_cuts: int = 0
+
+
+def build_mip(layout: Layout, pairs: list[tuple[int, int]]) -> _Mip:
+    """The Pyomo MIP over the given (trip, drone) pairs and the fixed columns."""
+    m = pyo.ConcreteModel(name="assign")
+    cost = layout.cost(np.arange(len(layout.pool)))
+    m.X = pyo.RangeSet(0, len(pairs) - 1) if pairs else pyo.Set(initialize=[])
+    m.x = pyo.Var(m.X, domain=pyo.Binary)
+    fixed = layout.fixed_columns()
+    m.F = pyo.RangeSet(0, len(fixed) - 1)
+
+    def _dom(_m: pyo.ConcreteModel, k: int) -> object:
+        return pyo.NonNegativeIntegers if fixed[k][6] else pyo.NonNegativeReals
+
+    def _bounds(_m: pyo.ConcreteModel, k: int) -> tuple[float, float | None]:
+        hi = fixed[k][5]
+        return (fixed[k][4], None if np.isinf(hi) else hi)
+
+    m.f = pyo.Var(m.F, domain=_dom, bounds=_bounds)
+    rows: list[list[tuple[float, object]]] = [[] for _ in range(layout.n_rows)]
+    for k, (r, d) in enumerate(pairs):
+        for row, v in zip(*layout.trip_entries(r, d), strict=True):
+            rows[row].append((v, m.x[k]))
+    for k, (_, rr, vv, *_rest) in enumerate(fixed):
+        for row, v in zip(rr, vv, strict=True):
+            rows[row].append((v, m.f[k]))
+    lo, hi = layout.row_bounds()
+    m.rows = pyo.ConstraintList()
+    for i, terms in enumerate(rows):
+        expr = sum(v * var for v, var in terms)  # type: ignore[operator, misc]
+        if not terms:
+            continue
+        if lo[i] == hi[i]:
+            m.rows.add(expr == float(lo[i]))
+        elif np.isinf(lo[i]):
+            m.rows.add(expr <= float(hi[i]))
+        else:
+            m.rows.add(pyo.inequality(float(lo[i]), expr, float(hi[i])))
+    obj = sum(float(cost[r]) * m.x[k] for k, (r, _) in enumerate(pairs))
+    obj += sum(float(c[3]) * m.f[k] for k, c in enumerate(fixed) if c[3])
+    m.obj = pyo.Objective(expr=obj, sense=pyo.minimize)
+    m.cuts = pyo.ConstraintList()
+    return _Mip(m, pairs)
+
+
+def _components(layout: Layout, chosen: list[tuple[int, int]], d: int) -> list[set[int]]:
+    """Node sets of the sortie graph of drone d not connected to its start station."""
+    p = layout.pool
+    adj: dict[int, set[int]] = {}
+    for r, dd in chosen:
+        if dd != d:
+            continue
+        s, e = int(p.start[r]), int(p.end[r])
+        adj.setdefault(s, set()).add(e)
+        adj.setdefault(e, set()).add(s)
+    start = int(layout.geo.start[d])
+    seen: set[int] = set()
+    out: list[set[int]] = []
+    for root in [start, *sorted(adj)]:
+        if root in seen or (root != start and root not in adj):
+            continue
+        comp, stack = {root}, [root]
+        while stack:
+            for nb in sorted(adj.get(stack.pop(), ())):
+                if nb not in comp:
+                    comp.add(nb)
+                    stack.append(nb)
+        seen |= comp
+        if root != start:
+            out.append(comp)
+    return out
+
+
+def solve_mip(
+    layout: Layout, mip: _Mip, deadline: float, gap: float
+) -> tuple[str, list[tuple[int, int]], float, float]:
+    """Solve with connectivity cuts added until every drone's sorties chain. Returns status,
+    chosen pairs, objective and HiGHS's bound."""
+    opt = Highs()
+    p = layout.pool
+    while True:
+        time_limit = max(0.5, deadline - time.monotonic())
+        with _quiet():
+            res = opt.solve(
+                mip.model,
+                tee=False,
+                threads=1,
+                time_limit=time_limit,
+                rel_gap=gap,
+                solver_options={"random_seed": SEED, "mip_abs_gap": 1e-6},
+                raise_exception_on_nonoptimal_result=False,
+                load_solutions=False,
+            )
+        tc = res.termination_condition
+        if tc in (
+            TerminationCondition.provenInfeasible,
+            TerminationCondition.infeasibleOrUnbounded,
+        ):
+            return "infeasible", [], float("inf"), float("inf")
+        if res.solution_status not in (SolutionStatus.optimal, SolutionStatus.feasible):
+            status = "time_limit" if tc is TerminationCondition.maxTimeLimit else "error"
+            return status, [], float("inf"), float("nan")
+        res.solution_loader.load_vars()
+        chosen = [pr for k, pr in enumerate(mip.pairs) if pyo.value(mip.model.x[k]) > 0.5]
+        added = 0
+        for d in range(layout.n_drones):
+            for comp in _components(layout, chosen, d):
+                inside = [
+                    k
+                    for k, (r, dd) in enumerate(mip.pairs)
+                    if dd == d and int(p.start[r]) in comp and int(p.end[r]) in comp
+                ]
+                cross = [
+                    k
+                    for k, (r, dd) in enumerate(mip.pairs)
+                    if dd == d and (int(p.start[r]) in comp) != (int(p.end[r]) in comp)
+                ]
+                used = [k for k in inside if pyo.value(mip.model.x[k]) > 0.5]
+                lhs = sum(mip.model.x[k] for k in cross)  # type: ignore[misc]
+                for k in used:
+                    mip.model.cuts.add(lhs >= mip.model.x[k])
+                    added += 1
+        mip.n_cuts += added
+        if not added:
+            obj = float(res.incumbent_objective)
+            bound = float(res.objective_bound)
+            if tc is TerminationCondition.convergenceCriteriaSatisfied:
+                status = "optimal" if obj - bound <= 1e-6 + 1e-9 * abs(obj) else "gap_limit"
+            elif tc is TerminationCondition.maxTimeLimit:
+                status = "time_limit"
+            else:
+                status = "gap_limit"
+            return status, sorted(chosen, key=lambda t: (t[1], t[0])), obj, bound
+
+
+def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
+    """Column generation, MIP, and reduced-cost fixing (see the module docstring).
+
+    Status "infeasible" is returned only when proven over the pool (the converged LP, or
+    the MIP over every usable pair, has no solution); "no_solution" when the solver found
+    no plan within its limits without proving that none exists."""
+    deadline = time.monotonic() + time_limit
+    pairs, lp_value, y, converged, rounds = column_generation(layout)
+
+    def result(
+        chosen: list[tuple[int, int]], obj: float, bound: float, status: str, n_cols: int
+    ) -> MasterResult:
+        per = tuple(tuple(sorted(r for r, dd in chosen if dd == d)) for d in range(layout.n_drones))
+        return MasterResult(per, obj, bound, status, converged, lp_value, n_cols, rounds)
+
+    if converged and (not np.isfinite(lp_value) or lp_value >= ART_COST * 0.5):
+        return result([], np.inf, np.inf, "infeasible", len(pairs))
+    mip = build_mip(layout, pairs)
+    status, chosen, obj, bound = solve_mip(layout, mip, deadline, gap)
+    n_cols = len(pairs)
+    if not converged:
+        # no valid bound over the pool: report what the restricted MIP proved
+        if status == "infeasible":
+            status = "no_solution"
+        return result(chosen, obj, min(bound, obj), status, n_cols)
+    tol = max(1e-6, gap * max(abs(obj), 1.0)) if chosen else 0.0
+    if chosen and obj - lp_value <= tol:
+        return result(chosen, obj, min(lp_value, obj), status, n_cols)
+    # reduced-cost fixing: only pairs with rc <= UB − LB can be in a better plan
+    slack = obj - lp_value if chosen else np.inf
+    keep: set[tuple[int, int]] = set(pairs)
+    for d in range(layout.n_drones):
+        rc = layout.reduced_costs(d, y)
+        ok = (
+            np.nonzero(rc <= slack + 1e-6)[0]
+            if np.isfinite(slack)
+            else np.nonzero(np.isfinite(rc))[0]
+        )
+        keep.update((int(r), d) for r in ok)
+    if len(keep) > MAX_FIXED_COLUMNS or time.monotonic() >= deadline:
+        if not chosen:
+            return result([], np.inf, lp_value, "no_solution", n_cols)
+        st = "gap_limit" if status == "optimal" else status
+        return result(chosen, obj, min(lp_value, obj), st, n_cols)
+    mip2 = build_mip(layout, sorted(keep, key=lambda t: (t[1], t[0])))
+    st2, ch2, obj2, b2 = solve_mip(layout, mip2, deadline, gap)
+    n_cols = len(mip2.pairs)
+    if st2 == "infeasible":
+        return result([], np.inf, np.inf, "infeasible", n_cols)
+    if ch2 and (not chosen or obj2 <= obj + 1e-9):
+        status, chosen, obj = st2, ch2, obj2
+    elif st2 in ("optimal", "gap_limit") and ch2:
+        status = st2
+    if not chosen:
+        return result([], np.inf, lp_value, "no_solution", n_cols)
+    bound_out = min(max(lp_value, b2) if np.isfinite(b2) else lp_value, obj)
+    if status == "optimal" and (obj - bound_out) > max(gap * abs(obj), 1e-6):
+        status = "gap_limit"
+    return result(chosen, obj, bound_out, status, n_cols)
