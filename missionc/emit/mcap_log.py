@@ -7,7 +7,8 @@ bytes of `trajectory.mcap`, JSON messages with JSON Schemas:
   targets, stations, homes and each sortie's autopilot path;
 - `/drones/<d>/pose` (foxglove.PoseInFrame, frame `world`, every T_s), `/drones/<d>/location`
   (foxglove.LocationFix) and `/drones/<d>/state` (missionc.DroneState) every period T;
-- `/robustness` (missionc.Robustness, every T): instantaneous safety margins;
+- `/robustness` (missionc.Robustness, every T): per `always` clause, the robustness of its
+  body at that instant (the STL core's exact evaluator; see `margins.py`);
 - `/events` (foxglove.Log): take-off, install, refill, landing, and each clause's worst point.
 
 Log times are nanoseconds of the mission clock (t = 0 at the epoch). Same input, same bytes:
@@ -33,7 +34,9 @@ from numpy.typing import NDArray
 from missionc.emit.autopilot import FleetSamples, SortieBuild
 from missionc.emit.canonical import canonical_json, e7_decimal, fmt_float
 from missionc.emit.geo import to_geodetic
-from missionc.ir.mission import Box, Mission, ObstacleKind
+from missionc.emit.margins import clause_margins
+from missionc.emit.scene import FRAME, scene, stamp
+from missionc.ir.mission import Box, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.verdict import Verdict
 from missionc.stl.signals import payload_signal
@@ -42,7 +45,6 @@ FloatArray = NDArray[np.float64]
 
 SCHEMA_DIR = Path(__file__).resolve().parents[2] / "schemas"
 LIBRARY = "missionc"
-FRAME = "world"
 
 SCHEMAS = {
     "foxglove.SceneUpdate": "foxglove/SceneUpdate.json",
@@ -81,110 +83,6 @@ def ns(t: float) -> int:
     return round(t * 1e9)
 
 
-def stamp(t_ns: int) -> dict[str, int]:
-    return {"sec": t_ns // 1_000_000_000, "nsec": t_ns % 1_000_000_000}
-
-
-def _vec(p: Any) -> dict[str, float]:
-    return {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])}
-
-
-def _color(r: float, g: float, b: float, a: float) -> dict[str, float]:
-    return {"r": r, "g": g, "b": b, "a": a}
-
-
-_IDENTITY = {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
-
-
-def _cube(box: Box, color: dict[str, float]) -> dict[str, object]:
-    return {
-        "pose": {"position": _vec(box.center), "orientation": _IDENTITY},
-        "size": _vec(box.size),
-        "color": color,
-    }
-
-
-def _entity(eid: str, **prims: object) -> dict[str, object]:
-    return {
-        "timestamp": stamp(0),
-        "frame_id": FRAME,
-        "id": eid,
-        "lifetime": {"sec": 0, "nsec": 0},
-        "frame_locked": False,
-        "metadata": [],
-        **prims,
-    }
-
-
-def _line(points: Any, color: dict[str, float], kind: int, thickness: float) -> dict[str, object]:
-    return {
-        "type": kind,
-        "pose": {"position": _vec((0, 0, 0)), "orientation": _IDENTITY},
-        "thickness": thickness,
-        "scale_invariant": False,
-        "points": [_vec(p) for p in points],
-        "color": color,
-        "colors": [],
-        "indices": [],
-    }
-
-
-def _box_edges(box: Box) -> list[tuple[float, float, float]]:
-    lo, hi = box.lo, box.hi
-    corners = [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    pts: list[tuple[float, float, float]] = []
-    for i, a in enumerate(corners):
-        for b in corners[i + 1 :]:
-            if sum(1 for u, v in zip(a, b, strict=True) if u != v) == 1:
-                pts.extend((a, b))
-    return pts
-
-
-def scene(mission: Mission, builds: Mapping[tuple[str, int], SortieBuild]) -> dict[str, object]:
-    """The static scene (one SceneUpdate at t = 0)."""
-    ents: list[dict[str, object]] = [
-        _entity(
-            "workspace",
-            lines=[_line(_box_edges(mission.workspace), _color(0.6, 0.6, 0.6, 1), 2, 0.05)],
-        )
-    ]
-    obstacle_color = {
-        ObstacleKind.TOWER: _color(0.5, 0.5, 0.5, 0.6),
-        ObstacleKind.WIRE: _color(0.9, 0.5, 0.1, 0.35),
-        ObstacleKind.BOX: _color(0.85, 0.2, 0.2, 0.5),
-    }
-    for o in sorted(mission.obstacles, key=lambda o: o.name):
-        ents.append(_entity(f"obstacle/{o.name}", cubes=[_cube(o.box, obstacle_color[o.kind])]))
-    for t in sorted(mission.targets, key=lambda t: t.name):
-        ents.append(_entity(f"target/{t.name}", cubes=[_cube(t.box, _color(0.1, 0.8, 0.2, 0.5))]))
-    for s in sorted(mission.stations, key=lambda s: s.name):
-        ents.append(_entity(f"station/{s.name}", cubes=[_cube(s.box, _color(0.2, 0.4, 0.9, 0.4))]))
-    for h in sorted(mission.homes, key=lambda h: h.name):
-        ents.append(_entity(f"home/{h.name}", cubes=[_cube(h.box, _color(0.2, 0.8, 0.9, 0.3))]))
-    if mission.powerline is not None:
-        for tw in sorted(mission.powerline.towers, key=lambda t: t.name):
-            bx, by, bz = tw.base
-            fx, fy = tw.footprint
-            box = Box((bx - fx / 2, by - fy / 2, bz), (bx + fx / 2, by + fy / 2, bz + tw.height))
-            ents.append(_entity(f"tower/{tw.name}", cubes=[_cube(box, _color(0.4, 0.4, 0.45, 1))]))
-        for w in sorted(mission.powerline.wires, key=lambda w: w.name):
-            ents.append(
-                _entity(
-                    f"wire/{w.name}", lines=[_line(w.points, _color(0.1, 0.1, 0.1, 1), 0, 0.03)]
-                )
-            )
-    for (drone, k), b in sorted(builds.items()):
-        pts = [n.position for n in b.mission.flown.nodes]
-        ents.append(
-            _entity(
-                f"autopilot/{drone}/sortie-{k}",
-                lines=[_line(pts, _color(0.9, 0.8, 0.1, 1), 0, 0.04)],
-                metadata=[{"key": "items", "value": str(len(b.mission.items))}],
-            )
-        )
-    return {"deletions": [], "entities": ents}
-
-
 def _yaw(vel: FloatArray) -> FloatArray:
     """Heading from the horizontal velocity, held while hovering (0 before the first move)."""
     speed = np.hypot(vel[:, 0], vel[:, 1])
@@ -202,7 +100,7 @@ def pose_message(t_ns: int, p: FloatArray, yaw: float) -> dict[str, object]:
         "timestamp": stamp(t_ns),
         "frame_id": FRAME,
         "pose": {
-            "position": _vec(p),
+            "position": {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])},
             "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(yaw / 2), "w": math.cos(yaw / 2)},
         },
     }
@@ -258,30 +156,23 @@ def _messages(
     names = sorted(fleet.drones)
     obs = sorted(mission.obstacles, key=lambda o: o.name)
     obs_lo, obs_hi = _box_arrays([o.box for o in obs])
-    ws_lo = np.asarray(mission.workspace.lo)
-    ws_hi = np.asarray(mission.workspace.hi)
     pos_c = {d: fleet.drones[d].pos[coarse] for d in names}
 
-    ws_margin: dict[str, FloatArray] = {}
-    obs_margin: dict[str, FloatArray | None] = {}
     obs_near: dict[str, tuple[FloatArray, NDArray[np.int64]] | None] = {}
     for d in names:
         p = pos_c[d]
-        ws_margin[d] = np.minimum(np.min(p - ws_lo, axis=1), np.min(ws_hi - p, axis=1))
         if obs:
             outside = np.maximum(obs_lo[None] - p[:, None], p[:, None] - obs_hi[None])  # [K,O,3]
-            obs_margin[d] = np.min(np.max(outside, axis=2), axis=1)
             dist = np.sqrt(np.sum(np.maximum(outside, 0.0) ** 2, axis=2))  # [K, O]
             obs_near[d] = (np.min(dist, axis=1), np.argmin(dist, axis=1))
         else:
-            obs_margin[d], obs_near[d] = None, None
+            obs_near[d] = None
     pair: dict[str, tuple[FloatArray, list[str]]] = {}
     for d in names:
         others = [o for o in names if o != d]
         if others:
             dists = np.stack([np.linalg.norm(pos_c[d] - pos_c[o], axis=1) for o in others])
             pair[d] = (dists, others)
-    gamma = mission.safety.separation
 
     for d in names:
         s = fleet.drones[d]
@@ -324,29 +215,33 @@ def _messages(
             }
             msgs.append((tn, f"/drones/{d}/state", canonical_json(state)))
 
+    margins = clause_margins(mission, plan, fleet, coarse.astype(np.int64))
+    kinds = sorted({m.kind for m in margins})
     for j, k in enumerate(coarse.tolist()):
         tn = ns(float(t[k]))
-        ws = min(float(ws_margin[d][j]) for d in names) if names else 0.0
-        om = [float(m[j]) for d in names if (m := obs_margin[d]) is not None]
-        sep = [float(np.min(pair[d][0][:, j])) - gamma for d in names if d in pair]
-        margins = [ws] + ([min(om)] if om else []) + ([min(sep)] if sep else [])
+        values = {m.field: _finite(float(m.values[j])) for m in margins}
+        by_kind = {
+            kind: _min_finite([float(m.values[j]) for m in margins if m.kind == kind])
+            for kind in kinds
+        }
         rob = {
             "timestamp": stamp(tn),
-            "workspace": ws,
-            "obstacles": min(om) if om else None,
-            "separation": min(sep) if sep else None,
-            "margin": min(margins),
-            "drones": {
-                d: {
-                    "workspace": float(ws_margin[d][j]),
-                    "obstacles": float(m[j]) if (m := obs_margin[d]) is not None else None,
-                }
-                for d in names
-            },
+            "clauses": values,
+            "kinds": by_kind,
+            "margin": _min_finite([float(m.values[j]) for m in margins]),
         }
         msgs.append((tn, "/robustness", canonical_json(rob)))
     msgs.extend(_events(mission, plan, verdict))
     return msgs
+
+
+def _finite(x: float) -> float | None:
+    return x if math.isfinite(x) else None
+
+
+def _min_finite(xs: list[float]) -> float | None:
+    finite = [x for x in xs if math.isfinite(x)]
+    return min(finite) if finite else None
 
 
 def _log(

@@ -130,3 +130,31 @@ def test_trajectory_csv(artefacts: dict[str, bytes]) -> None:
     # t = 15 s: holding t1 at (5, 0, 11.2).
     r = rows[300]
     assert r[0] == "15.000" and [float(c) for c in r[1:4]] == pytest.approx([5.0, 0.0, 11.2])
+
+
+def test_robustness_topic_matches_the_stl_core(artefacts: dict[str, bytes]) -> None:
+    import numpy as np
+
+    from missionc.emit.autopilot import sample_fleet
+    from missionc.emit.margins import clause_margins
+    from missionc.stl.lower import lower
+    from missionc.stl.robustness import evaluate
+    from missionc.stl.signals import signals_from_plan
+
+    m, p, t, _v = S.build()
+    fleet = sample_fleet(m, t)
+    full = np.arange(len(fleet.times), dtype=np.int64)
+    margins = {c.name: c for c in clause_margins(m, p, fleet, full)}
+    assert {"ws[d1]", "obs[d2]", "dis[d1,d2]"} <= set(margins)
+    pos = {d: s.pos for d, s in fleet.drones.items()}
+    vel = {d: s.vel for d, s in fleet.drones.items()}
+    exact = evaluate(lower(m), signals_from_plan(m, p, fleet.times, pos, vel))
+    for name, c in margins.items():
+        assert float(np.min(c.values)) == pytest.approx(exact.clause(name).robustness, abs=1e-12)
+    reader = make_reader(io.BytesIO(artefacts["trajectory.mcap"]), validate_crcs=True)
+    msgs = [json.loads(x.data) for _s, _c, x in reader.iter_messages(topics=["/robustness"])]
+    assert set(msgs[0]["clauses"]) == {c.field for c in margins.values()}
+    assert set(msgs[0]["kinds"]) == {c.kind for c in margins.values()} >= {"ws", "obs", "dis"}
+    # At t = 15 s the drones hold t1 and t3, 10 m apart: separation margin 10 − 1 m.
+    assert msgs[15]["clauses"]["dis_d1_d2"] == pytest.approx(9.0, abs=1e-6)
+    assert min(x["margin"] for x in msgs) >= 0.0
