@@ -43,6 +43,8 @@ class TrajectorySettings:
 
     nlp_samples_per_period: int = 4
     decompose: bool = True
+    hessian: str = "exact"
+    """IPOPT Hessian: "exact" (few iterations, CasADi builds it slowly) or "limited-memory"."""
     refine_rounds: int = 3
     conflict_rounds: int = 4
     nearness: Nearness = field(default_factory=Nearness)
@@ -122,14 +124,16 @@ def solve_refined(
     update_terms(terms, mission, group, dense, stride, settings.nearness)
     cur = dict(start)
     name = "nlp_" + "_".join(group)
-    sol = solve_group(mission, lay, windows, cur, constant, terms, stride, name)
+    sol = solve_group(mission, lay, windows, cur, constant, terms, stride, name, settings.hessian)
     for _ in range(settings.refine_rounds):
         dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
         if not _neglected_tighter(mission, sol, dense, terms):
             break
         update_terms(terms, mission, group, dense, stride, settings.nearness)
         cur = {d: (sol.positions[d], sol.velocities[d]) for d in group}
-        sol = solve_group(mission, lay, windows, cur, constant, terms, stride, name)
+        sol = solve_group(
+            mission, lay, windows, cur, constant, terms, stride, name, settings.hessian
+        )
     return sol
 
 

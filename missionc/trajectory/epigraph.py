@@ -39,6 +39,7 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 RHO_CAP = 10.0
+MU_STRATEGY = "monotone"
 INF = np.inf
 
 
@@ -168,6 +169,7 @@ def solve_group(
     terms: Terms,
     nlp_stride: int,
     name: str,
+    hessian: str = "exact",
 ) -> GroupSolution:
     """Build and solve the epigraph NLP of the drones in `lay` (see the module docstring)."""
     import time
@@ -178,7 +180,7 @@ def solve_group(
     rows = build_rows(mission, lay, windows, terms, nlp_stride)
     a_lin, lbl, ubl, lab = _sparse(rows, lay.nx)
     x = ca.SX.sym("x", lay.nx)
-    g_parts = [ca.mtimes(a_lin, x)]
+    sep_parts: list[Any] = []
     lbg, ubg = [lbl], [ubl]
     sep_labels: list[str] = []
     sep_sizes: list[int] = []
@@ -203,43 +205,61 @@ def solve_group(
             else:
                 diffs.append(ca.mtimes(m_a, x) - ca.DM(constant[b][idx, j]))
         dist = ca.sqrt(diffs[0] ** 2 + diffs[1] ** 2 + diffs[2] ** 2 + 1e-8)
-        g_parts.append(dist - x[lay.rho])
+        sep_parts.append(dist - x[lay.rho])
         lbg.append(np.full(idx.size, gamma))
         ubg.append(np.full(idx.size, INF))
         sep_labels.append(f"separation of `{a}` and `{b}`")
         sep_sizes.append(idx.size)
-    # energy: Σ (30/7) δ² / T³ over the free segments
+    # energy: Σ (30/7) δ² / T³ over the free segments, δ = D x (a sparse linear map)
     w_energy = mission.objective.energy_weight
-    energy = ca.SX(0)
     lbx = np.full(lay.nx, -INF)
     ubx = np.full(lay.nx, INF)
     x0 = np.zeros(lay.nx)
+    d_rows: list[IntArray] = []
+    d_cols: list[IntArray] = []
+    d_vals: list[FloatArray] = []
+    n_d = 0
     for g, d in enumerate(lay.drones):
         drone, win = mission.drone(d), windows[d]
         p0, v0 = start[d]
         lay.pack(x0, g, p0, v0)
         vmax = np.asarray(drone.v_max)
-        for k in range(n + 1):
-            vc = lay.vcol(g, k, np.arange(3))
-            lbx[vc], ubx[vc] = -vmax, vmax
+        vcols = lay.vcol(g, np.arange(n + 1)[:, None], np.arange(3)[None, :])
+        lbx[vcols], ubx[vcols] = -vmax, vmax
         k_pin = max(win.pinned_until, 0)
-        for k in range(k_pin + 1):
-            pc, vc = lay.pcol(g, k, np.arange(3)), lay.vcol(g, k, np.arange(3))
-            lbx[pc] = ubx[pc] = np.asarray(win.pad)
-            lbx[vc] = ubx[vc] = 0.0
-            x0[pc], x0[vc] = np.asarray(win.pad), 0.0
-        base = g * lay.block
-        pm = ca.reshape(x[base : base + 3 * (n + 1)], 3, n + 1).T
-        vm = ca.reshape(x[base + 3 * (n + 1) : base + 6 * (n + 1)], 3, n + 1).T
-        dlt = pm[k_pin + 1 :, :] - pm[k_pin:-1, :] - T * vm[k_pin:-1, :]
-        energy = energy + ENERGY_GAIN / T**3 * ca.sumsqr(dlt)
+        kp = np.arange(k_pin + 1)[:, None]
+        pc, vc = lay.pcol(g, kp, np.arange(3)[None, :]), lay.vcol(g, kp, np.arange(3)[None, :])
+        lbx[pc] = ubx[pc] = x0[pc] = np.asarray(win.pad)[None, :]
+        lbx[vc] = ubx[vc] = x0[vc] = 0.0
+        ks = np.repeat(np.arange(k_pin + 1, n + 1), 3)
+        js = np.tile(np.arange(3), n - k_pin)
+        m = ks.size
+        r = np.arange(n_d, n_d + m)
+        d_rows += [r, r, r]
+        d_cols += [lay.pcol(g, ks, js), lay.pcol(g, ks - 1, js), lay.vcol(g, ks - 1, js)]
+        d_vals += [np.ones(m), -np.ones(m), np.full(m, -T)]
+        n_d += m
     x0 = np.clip(x0, lbx, ubx)
     lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, RHO_CAP
+    d_mat = ca.DM.triplet(
+        np.concatenate(d_rows).tolist() if d_rows else [],
+        np.concatenate(d_cols).tolist() if d_cols else [],
+        np.concatenate(d_vals).tolist() if d_vals else [],
+        n_d,
+        lay.nx,
+    )
+    # MX graph: the linear rows and the energy are sparse products (their derivatives are
+    # constant matrices); only the separation terms are expanded SX.
+    xm = ca.MX.sym("x", lay.nx)
+    g_m = [ca.mtimes(a_lin, xm)]
+    if sep_parts:
+        sep_fun = ca.Function("sep", [x], [ca.vertcat(*sep_parts)])
+        g_m.append(sep_fun(xm))
+    g_all = ca.vertcat(*g_m)
+    lbg_all, ubg_all = np.concatenate(lbg), np.concatenate(ubg)
+    gfun = ca.Function("g", [xm], [g_all])
     # start ρ at the smallest margin of the start point (a feasible value for ρ's rows)
     x0[lay.rho] = 0.0
-    g_all = ca.vertcat(*g_parts)
-    lbg_all, ubg_all = np.concatenate(lbg), np.concatenate(ubg)
-    gfun = ca.Function("g", [x], [g_all])
     g0 = np.asarray(gfun(x0)).ravel()
     has_rho = np.zeros(g0.size, dtype=bool)
     r_idx, c_idx, _, _, _, _ = rows.triplets()
@@ -248,7 +268,7 @@ def solve_group(
     slack = np.minimum(g0 - lbg_all, ubg_all - g0)[has_rho]
     x0[lay.rho] = float(np.clip(slack.min() if slack.size else 0.0, -RHO_CAP, RHO_CAP))
     reg = max(w_energy, 1e-6)
-    f = -x[lay.rho] + reg * energy
+    f = -xm[lay.rho] + reg * ENERGY_GAIN / T**3 * ca.sumsqr(ca.mtimes(d_mat, xm))
     opts: dict[str, Any] = {
         "ipopt.print_level": 0,
         "ipopt.sb": "yes",
@@ -257,9 +277,10 @@ def solve_group(
         "ipopt.acceptable_tol": 1e-4,
         "ipopt.max_iter": mission.solver.nlp_max_iter,
         "ipopt.linear_solver": "mumps",
-        "ipopt.mu_strategy": "adaptive",
+        "ipopt.mu_strategy": MU_STRATEGY,
+        "ipopt.hessian_approximation": hessian,
     }
-    solver = ca.nlpsol(name, "ipopt", {"x": x, "f": f, "g": g_all}, opts)
+    solver = ca.nlpsol(name, "ipopt", {"x": xm, "f": f, "g": g_all}, opts)
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg_all, ubg=ubg_all)
     stats = solver.stats()
     xs = np.asarray(sol["x"]).ravel()

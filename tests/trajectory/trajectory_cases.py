@@ -70,3 +70,45 @@ def simple_plan(
         0.0,
         makespan,
     )
+
+
+def crossing_mission(*, reserve: bool = True) -> Mission:
+    """Two drones on one station whose straight legs to their targets cross at the same time
+    (d1 from the left pad to the right target, d2 the other way), a block obstacle beside the
+    right target, and optionally a reserve drone on the station."""
+    from missionc.ir.mission import (
+        Box,
+        Drone,
+        DroneRole,
+        Obstacle,
+        Origin,
+        Safety,
+        Station,
+        Target,
+        Timing,
+    )
+
+    def drone(name: str, pad: tuple[float, float, float], role: DroneRole) -> Drone:
+        return Drone(name, "rs1", "rs1", 2, (2.0, 2.0, 1.0), (1.0, 1.0, 1.0), pad, role=role)
+
+    drones = [drone("d1", (0.0, -4.0, 0.5), DroneRole.ACTIVE)]
+    drones.append(drone("d2", (2.0, -4.0, 0.5), DroneRole.ACTIVE))
+    if reserve:
+        drones.append(drone("d3", (1.0, -5.5, 0.5), DroneRole.RESERVE))
+    return Mission(
+        name="crossing",
+        source_file="crossing.yaml",
+        source_sha256="0" * 64,
+        origin=Origin(0.0, 0.0, 0.0),
+        workspace=Box((-6.0, -8.0, 0.0), (12.0, 6.0, 8.0)),
+        obstacles=(Obstacle("blk", Box((4.0, -1.0, 0.0), (6.0, 1.0, 3.0))),),
+        stations=(Station("rs1", Box((-1.0, -6.0, 0.0), (3.0, -3.0, 1.0))),),
+        homes=(),
+        targets=(
+            Target("tl", Box((-2.3, 1.7, 2.7), (-1.7, 2.3, 3.3))),
+            Target("tr", Box((3.7, 1.7, 2.7), (4.3, 2.3, 3.3))),
+        ),
+        drones=tuple(drones),
+        timing=Timing(horizon=40.0, t_install=3.0, t_refill=2.0),
+        safety=Safety(separation=1.0, epsilon=0.05),
+    )

@@ -7,6 +7,7 @@ from missionc.ir.mission import (
     Drone,
     DroneRole,
     Mission,
+    ObjectiveKind,
     Obstacle,
     Origin,
     Safety,
@@ -14,6 +15,8 @@ from missionc.ir.mission import (
     Target,
     Timing,
 )
+from missionc.ir.plan import Plan, SolveStatus
+from missionc.ir.trajectory import DroneTrajectory, Trajectory
 
 
 def tiny_mission(
@@ -23,6 +26,7 @@ def tiny_mission(
     separation: float = 1.0,
     horizon: float = 30.0,
     reserve: bool = False,
+    sample_period: float = 0.05,
 ) -> Mission:
     """Two drones at one station near the origin, one obstacle block, one target."""
     drones = [
@@ -53,6 +57,32 @@ def tiny_mission(
         homes=(),
         targets=targets,
         drones=tuple(drones),
-        timing=Timing(horizon=horizon, t_install=3.0, t_refill=2.0),
+        timing=Timing(horizon=horizon, t_install=3.0, t_refill=2.0, sample_period=sample_period),
         safety=Safety(separation=separation, epsilon=0.05),
+    )
+
+
+def straight_trajectory(
+    mission: Mission,
+    starts: dict[str, tuple[float, float, float]],
+    velocity: dict[str, tuple[float, float, float]],
+) -> Trajectory:
+    """Every drone at constant velocity from its start (δ = 0: straight primitives); drones
+    not named stay at their pads."""
+    n = round(mission.timing.horizon / mission.timing.period)
+    T = mission.timing.period
+    out = []
+    for d in mission.drones:
+        p0 = starts.get(d.name, d.pad)
+        v = velocity.get(d.name, (0.0, 0.0, 0.0))
+        pos = tuple(
+            (p0[0] + k * T * v[0], p0[1] + k * T * v[1], p0[2] + k * T * v[2]) for k in range(n + 1)
+        )
+        out.append(DroneTrajectory(d.name, pos, tuple(v for _ in range(n + 1))))
+    return Trajectory(mission.name, T, tuple(out), "test")
+
+
+def empty_plan(mission: Mission) -> Plan:
+    return Plan(
+        mission.name, ObjectiveKind.MAKESPAN, 0.0, 0.0, 0.0, SolveStatus.OPTIMAL, (), 0.0, 0.0
     )
