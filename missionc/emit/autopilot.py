@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from missionc.diagnostics import Diagnostic
 from missionc.emit.firmware import profile_for, validate_items
 from missionc.emit.sortie_items import SortieMission, build_sortie, file_items, sortie_start
-from missionc.emit.waypoints import deviation, path_positions, reduce_sortie
+from missionc.emit.waypoints import cruise_window, deviation, path_positions, reduce_sortie
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
@@ -64,9 +64,14 @@ def sample_fleet(mission: Mission, trajectory: Trajectory) -> FleetSamples:
 
 @dataclass(frozen=True, slots=True)
 class SortieBuild:
+    """A sortie's mission and how far its autopilot path strays from the trajectory: while
+    cruising (bounded by the path tolerance) and over the whole sortie (take-off climb and
+    landing descent included, where the autopilot's vertical moves rule)."""
+
     mission: SortieMission
     max_deviation: float
     deviation_time: float
+    sortie_deviation: float = 0.0
 
 
 def build_sorties(
@@ -100,7 +105,10 @@ def build_sorties(
             sm = build_sortie(mission, sortie, path, profile, start)
             where = f"drone `{dp.drone}` sortie {sortie.index}"
             diags.extend(validate_items(file_items(sm, profile), profile, where))
-            dev, t_dev = deviation(sm.flown, fleet.times, samples.pos)
+            dev, t_dev = deviation(sm.flown, fleet.times, samples.pos, cruise_window(sm.flown))
+            whole, _t = deviation(
+                sm.flown, fleet.times, samples.pos, (sm.flown.takeoff, sm.flown.land)
+            )
             if dev > tol + COORDINATE_RESOLUTION:
                 diags.append(
                     Diagnostic(
@@ -111,7 +119,7 @@ def build_sorties(
                         "raise export.path_tolerance",
                     )
                 )
-            builds[(dp.drone, sortie.index)] = SortieBuild(sm, dev, t_dev)
+            builds[(dp.drone, sortie.index)] = SortieBuild(sm, dev, t_dev, whole)
             previous = sortie
     return builds, diags
 

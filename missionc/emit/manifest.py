@@ -74,6 +74,7 @@ def manifest_document(
                         "waypoints": b.mission.waypoint_count,
                         "max_deviation": b.max_deviation,
                         "max_deviation_time": b.deviation_time,
+                        "sortie_deviation": b.sortie_deviation,
                     },
                 }
             )

@@ -163,7 +163,10 @@ def reduce_sortie(
 
     nodes: list[PathNode] = [PathNode(float(times[i0]), _vec(pad), NodeKind.PAD)]
     nodes.append(PathNode(float(times[c]), _vec(climb), NodeKind.TAKEOFF))
-    cur_i, cur_p = c, climb
+    # The first leg starts at the climb top; the split measures it from the trajectory point
+    # at that time, so the tolerance governs the legs and not the take-off offset (which the
+    # vertical climb imposes and the safety check judges).
+    cur_i, cur_p = c, pos[c]
     for hs, he, visit in holds:
         for k, p in _split(times, pos, cur_i, cur_p, hs, pos[hs], tol):
             nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
@@ -226,11 +229,19 @@ def path_positions(path: SortiePath, times: FloatArray) -> FloatArray:
     return np.column_stack([np.interp(t, tp, pp[:, a]) for a in range(3)])
 
 
-def deviation(path: SortiePath, times: FloatArray, positions: FloatArray) -> tuple[float, float]:
-    """Largest distance between the model and the trajectory over the cruise part (from the
-    end of the take-off climb to the start of the landing descent), and when it occurs."""
-    t0 = path.nodes[1].time
+def cruise_window(path: SortiePath) -> tuple[float, float]:
+    """From the first waypoint after the take-off leg to the start of the landing descent: the
+    part of the sortie the path tolerance governs."""
+    t0 = path.nodes[2].time if len(path.nodes) > 3 else path.nodes[1].time
     t1 = next(n.time for n in path.nodes if n.kind in (NodeKind.PRELAND, NodeKind.LAND))
+    return t0, max(t0, t1)
+
+
+def deviation(
+    path: SortiePath, times: FloatArray, positions: FloatArray, window: tuple[float, float]
+) -> tuple[float, float]:
+    """Largest distance between the model and the trajectory over `window`, and its time."""
+    t0, t1 = window
     mask = (times >= t0 - 1e-9) & (times <= t1 + 1e-9)
     if not mask.any():
         return 0.0, t0

@@ -9,7 +9,7 @@ import pytest
 from missionc.diagnostics import MissionError
 from missionc.emit import emit_artefacts
 from missionc.emit.autopilot import build_sorties, check_flown, flown_positions, sample_fleet
-from missionc.emit.waypoints import NodeKind, path_positions
+from missionc.emit.waypoints import NodeKind, cruise_window, path_positions
 from missionc.verify.safety import check_safety
 
 
@@ -23,8 +23,10 @@ def test_flown_path_stays_within_tolerance_while_cruising() -> None:
             assert b.max_deviation <= tol + 0.02
             # Independent re-check on the dense grid between the climb and the descent.
             path = b.mission.flown
-            t0 = path.nodes[1].time
-            t1 = next(n.time for n in path.nodes if n.kind is NodeKind.PRELAND)
+            t0, t1 = cruise_window(path)
+            assert path.nodes[1].time <= t0 < t1
+            assert t1 == next(n.time for n in path.nodes if n.kind is NodeKind.PRELAND)
+            assert b.sortie_deviation >= b.max_deviation
             mask = (fleet.times >= t0) & (fleet.times <= t1)
             err = np.linalg.norm(
                 path_positions(path, fleet.times[mask]) - fleet.drones[drone].pos[mask], axis=1
