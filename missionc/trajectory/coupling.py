@@ -4,8 +4,10 @@ Sorties are separated by refills and only the separation Γ_dis couples drones, 
 1. every drone with sorties is solved alone (idle and reserve drones, pinned at their pads,
    enter as constants), each NLP refined until no neglected term is tighter than its ρ;
 2. the exact separation check (closest approach between samples) finds the pairs in
-   conflict; the connected groups of conflicting drones are re-solved jointly from their
-   single-drone solutions, with every other drone held constant; repeated until no conflict.
+   conflict; first one drone of each pair is re-solved alone against all others held
+   constant (prioritised by name: cheap single-drone NLPs); if conflicts remain after
+   `sequential_rounds`, the connected groups of conflicting drones are re-solved jointly from
+   their current solutions, every other drone held constant; until no conflict remains.
 `TrajectorySettings.decompose = False` solves all active drones in one NLP instead.
 
 Failures (IPOPT not converged, or ρ* < ε) raise MissionError with MC404 naming the tightest
@@ -47,6 +49,8 @@ class TrajectorySettings:
     """IPOPT Hessian: "exact" (few iterations, CasADi builds it slowly) or "limited-memory"."""
     refine_rounds: int = 3
     conflict_rounds: int = 4
+    sequential_rounds: int = 2
+    """Conflict rounds that re-solve one drone per pair before joint re-solves take over."""
     nearness: Nearness = field(default_factory=Nearness)
 
 
@@ -226,13 +230,21 @@ def optimise_logged(
         state.update({d: (sol.positions[d], sol.velocities[d]) for d in grp})
     eps = mission.safety.epsilon
     if settings.decompose:
-        for _ in range(settings.conflict_rounds):
+        for round_ in range(settings.conflict_rounds):
             dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
             bad = [p for p in conflicts(mission, dense, eps) if p[0] in free or p[1] in free]
             if not bad:
                 break
-            for grp in _components(bad):
-                grp_free = tuple(d for d in grp if d in free)
+            if round_ < settings.sequential_rounds:
+                # re-solve one drone of each pair (the later name) against the others held
+                # constant: single-drone NLPs, much cheaper than a joint one
+                groups_now: list[tuple[str, ...]] = sorted(
+                    {(b if b in free else a,) for a, b in bad}
+                )
+            else:
+                groups_now = [tuple(d for d in g if d in free) for g in _components(bad)]
+            for grp_free in groups_now:
+                dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
                 constant = {d: dense[d] for d in dense if d not in grp_free}
                 sol = solve_refined(mission, windows, grp_free, state, constant, settings)
                 log.append(sol)

@@ -82,6 +82,11 @@ def _box_rows(
                 rows.add(cols, vals, -INF, hi[j] - tight[j], lab)
 
 
+def _const_box(p: FloatArray, lo: FloatArray, hi: FloatArray) -> float:
+    """Inside margin of a fixed point in a box."""
+    return float(min(np.min(p - lo), np.min(hi - p)))
+
+
 def build_rows(
     mission: Mission,
     lay: Layout,
@@ -113,9 +118,19 @@ def build_rows(
                 bound,
                 f"acceleration limit of `{name}`",
             )
+        pinned_to = max(w.pinned_until, 0) * per  # dense samples 0..pinned_to sit on the pad
+        pad = np.asarray(w.pad)
+        n_nlp = n * per // nlp_stride + 1
+        covered = np.zeros(n_nlp, dtype=bool)  # NLP samples inside a window box ⊂ workspace
+
         for win in w.windows:
             idx = np.arange(win.ka * per, win.kb * per + 1, nlp_stride)
             lo, hi = np.asarray(win.box.lo), np.asarray(win.box.hi)
+            if win.box.inside(mission.workspace):
+                covered[idx // nlp_stride] = True
+            if idx.size and idx[0] <= pinned_to:
+                rows.rho_ub = min(rows.rho_ub, _const_box(pad, lo, hi))
+                idx = idx[idx > pinned_to]
             label = f"{win.kind} `{win.name}` held by `{name}` (sortie {win.sortie}) over " + (
                 f"[{win.ka * T:g}, {win.kb * T:g}] s"
             )
@@ -123,9 +138,10 @@ def build_rows(
         ws_mask = terms.workspace.get(name)
         if ws_mask is not None and ws_mask.any():
             idx_all = np.arange(0, n * per + 1, nlp_stride)
-            keep = ws_mask.any(axis=1)
-            lab = rows.label_id(f"workspace of `{name}`")
             ws = mission.workspace
+            rows.rho_ub = min(rows.rho_ub, _const_box(pad, np.asarray(ws.lo), np.asarray(ws.hi)))
+            keep = ws_mask.any(axis=1) & ~covered & (idx_all > pinned_to)
+            lab = rows.label_id(f"workspace of `{name}`")
             _box_rows(
                 rows,
                 lay,
@@ -140,6 +156,10 @@ def build_rows(
         for q, faces in sorted(terms.obstacles.get(name, {}).items()):
             obs = mission.obstacles[q]
             idx = np.flatnonzero(faces >= 0)
+            if idx.size and idx[0] <= pinned_to:
+                out = np.concatenate([np.asarray(obs.box.lo) - pad, pad - np.asarray(obs.box.hi)])
+                rows.rho_ub = min(rows.rho_ub, float(out.max()))
+                idx = idx[idx > pinned_to]
             if idx.size == 0:
                 continue
             f = faces[idx]
@@ -240,7 +260,7 @@ def solve_group(
         d_vals += [np.ones(m), -np.ones(m), np.full(m, -T)]
         n_d += m
     x0 = np.clip(x0, lbx, ubx)
-    lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, RHO_CAP
+    lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, min(RHO_CAP, rows.rho_ub)
     d_mat = ca.DM.triplet(
         np.concatenate(d_rows).tolist() if d_rows else [],
         np.concatenate(d_cols).tolist() if d_cols else [],
@@ -266,7 +286,7 @@ def solve_group(
     has_rho[np.unique(r_idx[c_idx == lay.rho])] = True
     has_rho[rows.count :] = True
     slack = np.minimum(g0 - lbg_all, ubg_all - g0)[has_rho]
-    x0[lay.rho] = float(np.clip(slack.min() if slack.size else 0.0, -RHO_CAP, RHO_CAP))
+    x0[lay.rho] = float(np.clip(slack.min() if slack.size else 0.0, -RHO_CAP, ubx[lay.rho]))
     reg = max(w_energy, 1e-6)
     f = -xm[lay.rho] + reg * ENERGY_GAIN / T**3 * ca.sumsqr(ca.mtimes(d_mat, xm))
     opts: dict[str, Any] = {

@@ -91,6 +91,8 @@ class Rows:
     label: list[IntArray] = field(default_factory=list)
     labels: list[str] = field(default_factory=list)
     count: int = 0
+    rho_ub: float = np.inf
+    """Upper bound on ρ from margins that are constants (samples of drones at their pads)."""
 
     def add(
         self,

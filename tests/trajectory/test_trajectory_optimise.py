@@ -42,8 +42,10 @@ def test_optimised_trajectory_verifies(solved) -> None:  # type: ignore[no-untyp
     v = verify(m, plan, traj)
     assert v.satisfied, [d.message for d in v.diagnostics]
     assert v.robustness >= m.safety.epsilon
-    # the straight legs cross: the single-drone solutions conflict and are re-solved jointly
-    assert any(s.drones == ("d1", "d2") for s in log.solutions)
+    # the straight legs cross: the single-drone solutions conflict, and d2 is re-solved
+    # against d1 held constant
+    assert [s.drones for s in log.solutions][:2] == [("d1",), ("d2",)]
+    assert len(log.solutions) > 2
 
 
 def test_deterministic(solved) -> None:  # type: ignore[no-untyped-def]
