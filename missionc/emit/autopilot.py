@@ -99,7 +99,12 @@ def build_sorties(
         previous = None
         for sortie in sorted(dp.sorties, key=lambda s: s.index):
             path = reduce_sortie(
-                fleet.times, samples.pos, sortie, tol, mission.timing.sample_period
+                fleet.times,
+                samples.pos,
+                sortie,
+                tol,
+                mission.timing.sample_period,
+                profile.min_takeoff_climb,
             )
             start = sortie_start(mission, sortie, previous)
             sm = build_sortie(mission, sortie, path, profile, start)

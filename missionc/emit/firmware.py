@@ -30,6 +30,7 @@ class FirmwareProfile:
     max_items: int
     whole_second_holds: bool = False
     min_speed: float = 0.0
+    min_takeoff_climb: float = 1.0
 
     def frames_for(self, command: int) -> frozenset[int] | None:
         """Frames accepted for `command`, or None when the firmware rejects the command."""
@@ -65,6 +66,8 @@ ARDUPILOT = FirmwareProfile(
     # AC_WPNav ignores horizontal speeds below WPNAV_WP_SPEED_MIN (20 cm/s).
     whole_second_holds=True,
     min_speed=0.2,
+    # Take-offs lower than about a metre are unreliable (the vehicle may disarm again).
+    min_takeoff_climb=1.0,
 )
 
 PX4 = FirmwareProfile(
@@ -83,6 +86,8 @@ PX4 = FirmwareProfile(
         (Cmd.DO_GRIPPER, frozenset({Frame.MISSION})),
     ),
     max_items=2000,
+    # MIS_TAKEOFF_ALT (default 2.5 m) is the lowest altitude PX4 takes off to.
+    min_takeoff_climb=2.5,
 )
 
 PROFILES = {Firmware.ARDUPILOT: ARDUPILOT, Firmware.PX4: PX4}

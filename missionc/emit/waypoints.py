@@ -29,8 +29,6 @@ FloatArray = NDArray[np.float64]
 
 MIN_LEG_SPEED = 0.2
 """m/s: slowest leg speed an autopilot is asked for (ArduPilot ignores slower speeds)."""
-MIN_TAKEOFF_CLIMB = 0.5
-"""m: the take-off item climbs at least this much above the pad."""
 
 
 class NodeKind(enum.Enum):
@@ -124,12 +122,17 @@ def _index(time: float, sample_period: float) -> int:
 
 
 def reduce_sortie(
-    times: FloatArray, positions: FloatArray, sortie: Sortie, tol: float, sample_period: float
+    times: FloatArray,
+    positions: FloatArray,
+    sortie: Sortie,
+    tol: float,
+    sample_period: float,
+    min_climb: float = 1.0,
 ) -> SortiePath:
     """The kept waypoints of one sortie (see the module docstring for the model).
 
-    `times`, `positions`: the drone's dense samples over the whole horizon at `sample_period`.
-    """
+    `times`, `positions`: the drone's dense samples over the whole horizon at `sample_period`;
+    `min_climb`: the lowest take-off the firmware flies (it climbs at least that high)."""
     pos = np.asarray(positions, dtype=np.float64)
     i0 = _index(sortie.takeoff, sample_period)
     i_land = _index(sortie.land, sample_period)
@@ -147,11 +150,11 @@ def reduce_sortie(
     horiz = np.linalg.norm(pos[i0 : first + 1, :2] - pad[None, :2], axis=1)
     off = np.nonzero(horiz > tol)[0]
     c = i0 + (int(off[0]) - 1 if off.size else first - i0)
-    if pos[c, 2] - pad[2] < MIN_TAKEOFF_CLIMB:
-        high = np.nonzero(pos[i0 : first + 1, 2] - pad[2] >= MIN_TAKEOFF_CLIMB)[0]
+    if pos[c, 2] - pad[2] < min_climb:
+        high = np.nonzero(pos[i0 : first + 1, 2] - pad[2] >= min_climb)[0]
         c = i0 + int(high[0]) if high.size else c
     c = min(max(c, i0 + 1), max(first - 1, i0 + 1))
-    climb = np.array([pad[0], pad[1], max(pos[c, 2], pad[2] + MIN_TAKEOFF_CLIMB)])
+    climb = np.array([pad[0], pad[1], max(pos[c, 2], pad[2] + min_climb)])
 
     # Landing: level flight to above the landing spot, then a vertical descent.
     after = last if holds else c

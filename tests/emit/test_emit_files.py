@@ -208,3 +208,18 @@ def test_ardupilot_rules_on_holds_and_speeds() -> None:
     assert [d.code for d in validate_items(frac + slow, ARDUPILOT, "x")] == ["MC502", "MC502"]
     assert "NAV_DELAY" in (validate_items(frac, ARDUPILOT, "x")[0].hint or "")
     assert validate_items(frac + slow, PX4, "x") == []
+
+
+def test_take_off_climbs_at_least_the_firmware_minimum() -> None:
+    for fw, profile in ((Firmware.ARDUPILOT, ARDUPILOT), (Firmware.PX4, PX4)):
+        m, p, t, _v = S.build(firmware=fw, drones=("d3",))  # d3 climbs only 4.5 m
+        builds, diags = build_sorties(m, p, sample_fleet(m, t))
+        assert diags == []
+        path = builds[("d3", 0)].mission.flown
+        assert path.nodes[1].position[2] - path.nodes[0].position[2] >= (
+            profile.min_takeoff_climb - 1e-3
+        )
+        takeoff = next(
+            it for it in builds[("d3", 0)].mission.items if it.command == Cmd.NAV_TAKEOFF
+        )
+        assert takeoff.alt >= profile.min_takeoff_climb - 1e-3
