@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.span import Span
@@ -119,6 +120,24 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             BoxWindow("station", s.end_station, station.box, k_land, k_next, s.index, station.span)
         )
         here = spot
+    home = mission.home_box(drone)
+    last = sorties[-1]
+    if home != mission.station(last.end_station).box:
+        k_land = index(last.land, T)
+        windows.append(BoxWindow("home", drone.home, home, k_land, N, last.index, drone.span))
+    late = [w for w in windows if w.kb > N or w.ka < 0] + [g for g in legs if g.kb > N]
+    if late:
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC404",
+                    f"the plan of `{drone.name}` runs past the horizon of "
+                    f"{mission.timing.horizon:g} s",
+                    drone.span,
+                    hint="the plan and the mission must have the same horizon",
+                )
+            ]
+        )
     return DroneWindows(
         drone.name, drone.pad, index(sorties[0].takeoff, T), tuple(windows), tuple(legs)
     )
