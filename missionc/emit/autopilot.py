@@ -105,6 +105,7 @@ def build_sorties(
                 tol,
                 mission.timing.sample_period,
                 profile.min_takeoff_climb,
+                profile.takeoff_speed,
             )
             start = sortie_start(mission, sortie, previous)
             sm = build_sortie(mission, sortie, path, profile, start)
@@ -124,9 +125,35 @@ def build_sorties(
                         "raise export.path_tolerance",
                     )
                 )
+            diags.extend(_speed_check(mission, sm, where))
             builds[(dp.drone, sortie.index)] = SortieBuild(sm, dev, t_dev, whole)
             previous = sortie
     return builds, diags
+
+
+def _speed_check(mission: Mission, sm: SortieMission, where: str) -> list[Diagnostic]:
+    """MC503 when a leg must be flown faster than the drone can to arrive when planned (the
+    trajectory breaks its limits, or the firmware's take-off climb is slower than planned)."""
+    drone = mission.drone(sm.drone)
+    limit = float(np.linalg.norm(drone.v_max)) * 1.05
+    speeds = sm.flown.leg_speeds()
+    out: list[Diagnostic] = []
+    for k, v in enumerate(speeds):
+        if v > limit or not np.isfinite(v):
+            node = sm.flown.nodes[k + 2]
+            out.append(
+                Diagnostic(
+                    "MC503",
+                    f"{where}: to reach the waypoint of t = {node.time:.2f} s on time the "
+                    f"autopilot would fly {v:.2f} m/s, more than `{drone.name}` can "
+                    f"({limit / 1.05:.2f} m/s)",
+                    drone.span,
+                    "the trajectory outruns the drone's velocity limits here, or the "
+                    "firmware's take-off climb is slower than the trajectory's climb",
+                )
+            )
+            break
+    return out
 
 
 def flown_positions(

@@ -31,6 +31,7 @@ class FirmwareProfile:
     whole_second_holds: bool = False
     min_speed: float = 0.0
     min_takeoff_climb: float = 1.0
+    takeoff_speed: float = 1.5
 
     def frames_for(self, command: int) -> frozenset[int] | None:
         """Frames accepted for `command`, or None when the firmware rejects the command."""
@@ -68,6 +69,7 @@ ARDUPILOT = FirmwareProfile(
     min_speed=0.2,
     # Take-offs lower than about a metre are unreliable (the vehicle may disarm again).
     min_takeoff_climb=1.0,
+    takeoff_speed=2.5,  # WPNAV_SPEED_UP default
 )
 
 PX4 = FirmwareProfile(
@@ -88,6 +90,7 @@ PX4 = FirmwareProfile(
     max_items=2000,
     # MIS_TAKEOFF_ALT (default 2.5 m) is the lowest altitude PX4 takes off to.
     min_takeoff_climb=2.5,
+    takeoff_speed=1.5,  # MPC_TKO_SPEED default
 )
 
 PROFILES = {Firmware.ARDUPILOT: ARDUPILOT, Firmware.PX4: PX4}

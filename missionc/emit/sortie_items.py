@@ -106,6 +106,9 @@ def build_sortie(
         )
     nodes = flown.nodes
     items.append(nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"))
+    climb_wait = round(nodes[1].hold, HOLD_DECIMALS)
+    if climb_wait > 0:  # NAV_TAKEOFF has no hold parameter
+        items.append(_delay_item(climb_wait, f"wait {climb_wait:g} s after take-off", drone_span))
     speeds = flown.leg_speeds()
     speed_now: float | None = None
     for i in range(2, len(nodes)):

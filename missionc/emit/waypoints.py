@@ -5,7 +5,8 @@ Output: a `SortiePath`: the kept waypoints (take-off climb, cruise waypoints, ho
 targets, the point above the landing spot, landing), each with its arrival time from the
 plan and a hold time.
 
-The autopilot model: it climbs vertically from the pad to the take-off altitude, flies
+The autopilot model: it climbs vertically from the pad to the take-off altitude at the
+firmware's take-off speed, waits there for the planned departure, flies
 straight legs at constant speed between consecutive waypoints (arriving at the planned
 time), waits `hold` seconds at a waypoint, flies level to above the landing spot and
 descends vertically. A leg slower than `MIN_LEG_SPEED` is flown at that speed after a wait
@@ -128,11 +129,13 @@ def reduce_sortie(
     tol: float,
     sample_period: float,
     min_climb: float = 1.0,
+    climb_speed: float = 1.5,
 ) -> SortiePath:
     """The kept waypoints of one sortie (see the module docstring for the model).
 
     `times`, `positions`: the drone's dense samples over the whole horizon at `sample_period`;
-    `min_climb`: the lowest take-off the firmware flies (it climbs at least that high)."""
+    `min_climb`: the lowest take-off the firmware flies (it climbs at least that high);
+    `climb_speed`: its vertical speed during take-off."""
     pos = np.asarray(positions, dtype=np.float64)
     i0 = _index(sortie.takeoff, sample_period)
     i_land = _index(sortie.land, sample_period)
@@ -165,7 +168,10 @@ def reduce_sortie(
     preland = np.array([land[0], land[1], pos[j, 2]])
 
     nodes: list[PathNode] = [PathNode(float(times[i0]), _vec(pad), NodeKind.PAD)]
-    nodes.append(PathNode(float(times[c]), _vec(climb), NodeKind.TAKEOFF))
+    # The autopilot climbs at its own take-off speed, then waits for the planned departure.
+    t_top = float(times[i0]) + float(climb[2] - pad[2]) / climb_speed
+    wait = max(0.0, float(times[c]) - t_top)
+    nodes.append(PathNode(t_top, _vec(climb), NodeKind.TAKEOFF, hold=wait))
     # The first leg starts at the climb top; the split measures it from the trajectory point
     # at that time, so the tolerance governs the legs and not the take-off offset (which the
     # vertical climb imposes and the safety check judges).

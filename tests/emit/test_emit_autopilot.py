@@ -117,3 +117,28 @@ def test_autopilot_paths_breaking_separation_are_mc501() -> None:
     moved["d2"] = d2
     diags = check_flown(m, fleet.times, moved)
     assert [d.code for d in diags] == ["MC501"] and "d1" in diags[0].message
+
+
+def test_legs_faster_than_the_drone_are_mc503() -> None:
+    import dataclasses
+
+    m, p, t, _v = S.build()
+    slow = tuple(dataclasses.replace(d, v_max=(1.0, 1.0, 1.0)) for d in m.drones)
+    m_slow = dataclasses.replace(m, drones=slow)
+    _b, diags = build_sorties(m_slow, p, sample_fleet(m_slow, t))
+    assert diags and {d.code for d in diags} == {"MC503"}
+    assert "faster" in diags[0].message or "m/s" in diags[0].message
+
+
+def test_climb_slower_than_planned_waits_or_catches_up() -> None:
+    """The take-off climbs at the firmware's speed: it waits at the top when it is early."""
+    from missionc.emit.firmware import ARDUPILOT, PX4
+    from missionc.ir.mission import Firmware
+
+    for fw, profile in ((Firmware.ARDUPILOT, ARDUPILOT), (Firmware.PX4, PX4)):
+        m, p, t, _v = S.build(firmware=fw)
+        builds, _ = build_sorties(m, p, sample_fleet(m, t))
+        nodes = builds[("d1", 0)].mission.flown.nodes
+        climb = nodes[1].position[2] - nodes[0].position[2]
+        assert nodes[1].time == pytest.approx(nodes[0].time + climb / profile.takeoff_speed)
+        assert nodes[1].depart >= nodes[1].time

@@ -223,3 +223,61 @@ def test_take_off_climbs_at_least_the_firmware_minimum() -> None:
             it for it in builds[("d3", 0)].mission.items if it.command == Cmd.NAV_TAKEOFF
         )
         assert takeoff.alt >= profile.min_takeoff_climb - 1e-3
+
+
+def test_items_carry_every_wait_of_the_path_model() -> None:
+    """Reading the items back (nav items in order, waits from param1 and NAV_DELAY) gives the
+    nodes and holds of the autopilot path the safety check flew."""
+    for fw in (Firmware.ARDUPILOT, Firmware.PX4):
+        m, p, t, _v = S.build(firmware=fw, drones=("d1", "d2", "d3"))
+        builds, _ = build_sorties(m, p, sample_fleet(m, t))
+        for b in builds.values():
+            items = list(b.mission.items)
+            if items[0].command == Cmd.NAV_DELAY:
+                items = items[1:]  # the wait for take-off, before the path starts
+            navs: list[tuple[MissionItem, float]] = []
+            for it in items:
+                if it.has_position:
+                    hold = it.params[0] if it.command == Cmd.NAV_WAYPOINT else 0.0
+                    navs.append((it, hold))
+                elif it.command == Cmd.NAV_DELAY:
+                    last, hold = navs[-1]
+                    navs[-1] = (last, hold + it.params[0])
+            nodes = b.mission.flown.nodes[1:]
+            assert len(navs) == len(nodes)
+            for (it, hold), node in zip(navs, nodes, strict=True):
+                assert hold == pytest.approx(node.hold, abs=0.006)
+                assert (it.command == Cmd.NAV_LAND) == (node is nodes[-1])
+
+
+def test_slow_first_leg_waits_after_take_off() -> None:
+    """A drone that hovers after its climb: the wait is a NAV_DELAY after NAV_TAKEOFF."""
+    import dataclasses
+
+    keys = [
+        (0.0, S.P3),
+        (6.0, (21.0, -6.0, 5.0)),
+        (12.0, (21.05, -6.0, 5.0)),  # 5 cm in 6 s: slower than any autopilot flies
+        (16.0, (23.0, -2.0, 5.0)),
+        (20.0, (26.5, -2.5, 5.0)),
+        (25.0, (28.0, 3.0, 5.0)),
+        (28.0, (28.0, 3.0, 5.0)),
+        (33.0, (26.5, -2.5, 5.0)),
+        (37.0, (23.0, -2.0, 5.0)),
+        (41.0, (21.0, -6.0, 5.0)),
+        (47.0, S.P3),
+    ]
+    m, p, t, _v = S.build(drones=("d3",))
+    traj = dataclasses.replace(t, drones=(S._named(S._eased(keys, S.HORIZON), "d3"),))
+    sortie = dataclasses.replace(
+        p.drones[0].sorties[0], land=47.0, refill_end=47.0, visits=(S.Visit("t9", 25.0, 28.0),)
+    )
+    plan = dataclasses.replace(p, drones=(dataclasses.replace(p.drones[0], sorties=(sortie,)),))
+    builds, diags = build_sorties(m, plan, sample_fleet(m, traj))
+    assert diags == []
+    b = builds[("d3", 0)]
+    assert b.mission.flown.nodes[1].hold > 4.0
+    items = b.mission.items
+    k = next(i for i, it in enumerate(items) if it.command == Cmd.NAV_TAKEOFF)
+    assert items[k + 1].command == Cmd.NAV_DELAY
+    assert items[k + 1].params[0] == pytest.approx(b.mission.flown.nodes[1].hold, abs=0.006)
