@@ -6,7 +6,8 @@
 - growth: generated straight lines of 1, 2 and 4 spans (epigraph, decomposed per drone).
 The robustness reported is the verifier's (exact, at T_s, with the checks between samples).
 Writes bench/results/trajectory.json and trajectory.md. `MISSIONC_BENCH_SMOOTH_MAX_S` (default
-900) skips the smooth runs of missions whose epigraph run took longer than 1/10 of it.
+300) is IPOPT's CPU-time limit of a smooth run, and smooth runs are skipped for missions whose
+epigraph run took longer than 1/10 of it.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from missionc.diagnostics import MissionError
 from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
 from missionc.syntax.load import load_mission, load_mission_text
-from missionc.trajectory import optimise_logged
+from missionc.trajectory import TrajectorySettings, optimise_logged
 from missionc.trajectory.primitives import energy
 from missionc.verify import verify
 
@@ -82,11 +83,13 @@ def _variant(mission: Mission, formulation: Formulation, weight: float) -> Missi
     )
 
 
-def run_case(mission: Mission, plan: Plan) -> dict[str, Any]:
+def run_case(
+    mission: Mission, plan: Plan, settings: TrajectorySettings | None = None
+) -> dict[str, Any]:
     """Optimise and verify once; the figures of that run."""
     start = time.perf_counter()
     try:
-        traj, log = optimise_logged(mission, plan)
+        traj, log = optimise_logged(mission, plan, settings)
     except MissionError as exc:
         return {
             "optimise_s": round(time.perf_counter() - start, 3),
@@ -130,7 +133,10 @@ def bench_mission(mission: Mission, smooth_max_s: float) -> dict[str, Any]:
             if form is Formulation.SMOOTH and epi.get("optimise_s", 0.0) > smooth_max_s / 10:
                 out[key] = {"skipped": f"epigraph took > {smooth_max_s / 10:g} s"}
                 continue
-            out[key] = run_case(_variant(mission, form, w), plan)
+            cap = (
+                TrajectorySettings(max_seconds=smooth_max_s) if form is Formulation.SMOOTH else None
+            )
+            out[key] = run_case(_variant(mission, form, w), plan, cap)
             print(key, out[key], flush=True)
     return out
 
@@ -171,7 +177,7 @@ def _md(results: dict[str, Any]) -> str:
 
 
 def main() -> None:
-    smooth_max_s = float(os.environ.get("MISSIONC_BENCH_SMOOTH_MAX_S", "900"))
+    smooth_max_s = float(os.environ.get("MISSIONC_BENCH_SMOOTH_MAX_S", "300"))
     results: dict[str, Any] = {}
     for name in ("paper_mockup", "line_1span"):
         print("==", name, flush=True)

@@ -49,6 +49,8 @@ class TrajectorySettings:
     """IPOPT Hessian: "exact" (few iterations, CasADi builds it slowly) or "limited-memory"."""
     refine_rounds: int = 3
     conflict_rounds: int = 4
+    max_seconds: float | None = None
+    """IPOPT's CPU-time limit per NLP (None: only the iteration limit of the mission)."""
     sequential_rounds: int = 2
     """Conflict rounds that re-solve one drone per pair before joint re-solves take over."""
     nearness: Nearness = field(default_factory=Nearness)
@@ -128,7 +130,18 @@ def solve_refined(
     update_terms(terms, mission, group, dense, stride, settings.nearness)
     cur = dict(start)
     name = "nlp_" + "_".join(group)
-    sol = solve_group(mission, lay, windows, cur, constant, terms, stride, name, settings.hessian)
+    sol = solve_group(
+        mission,
+        lay,
+        windows,
+        cur,
+        constant,
+        terms,
+        stride,
+        name,
+        settings.hessian,
+        settings.max_seconds,
+    )
     for _ in range(settings.refine_rounds):
         dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
         if not _neglected_tighter(mission, sol, dense, terms):
@@ -136,7 +149,16 @@ def solve_refined(
         update_terms(terms, mission, group, dense, stride, settings.nearness)
         cur = {d: (sol.positions[d], sol.velocities[d]) for d in group}
         sol = solve_group(
-            mission, lay, windows, cur, constant, terms, stride, name, settings.hessian
+            mission,
+            lay,
+            windows,
+            cur,
+            constant,
+            terms,
+            stride,
+            name,
+            settings.hessian,
+            settings.max_seconds,
         )
     return sol
 

@@ -190,6 +190,7 @@ def solve_group(
     nlp_stride: int,
     name: str,
     hessian: str = "exact",
+    max_seconds: float | None = None,
 ) -> GroupSolution:
     """Build and solve the epigraph NLP of the drones in `lay` (see the module docstring)."""
     import time
@@ -300,6 +301,8 @@ def solve_group(
         "ipopt.mu_strategy": MU_STRATEGY,
         "ipopt.hessian_approximation": hessian,
     }
+    if max_seconds is not None:
+        opts["ipopt.max_cpu_time"] = max_seconds
     solver = ca.nlpsol(name, "ipopt", {"x": xm, "f": f, "g": g_all}, opts)
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg_all, ubg=ubg_all)
     stats = solver.stats()

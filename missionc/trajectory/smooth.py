@@ -123,6 +123,8 @@ def optimise_smooth(
         "ipopt.linear_solver": "mumps",
         "ipopt.hessian_approximation": "limited-memory",
     }
+    if settings.max_seconds is not None:
+        opts["ipopt.max_cpu_time"] = settings.max_seconds
     solver = ca.nlpsol("smooth", "ipopt", {"x": x, "f": -x[lay.rho] + w * energy, "g": g_all}, opts)
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     stats = solver.stats()
