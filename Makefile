@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/missionc check fixtures/paper_mockup.yaml
+	$(BIN)/missionc build fixtures/paper_mockup.yaml -o build
 
 lint: $(STAMP)
 	$(BIN)/ruff check missionc tests bench

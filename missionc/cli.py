@@ -6,11 +6,11 @@ internal error. A user error never prints a traceback.
 
 from __future__ import annotations
 
+import os
 import sys
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
 
 import click
 
@@ -24,8 +24,8 @@ from missionc.diagnostics import (
     render_human,
     render_json,
 )
-
-F = TypeVar("F", bound=Callable[..., Any])
+from missionc.ir.mission import Formulation
+from missionc.pipeline import BuildOptions
 
 FORMAT = click.option(
     "--format",
@@ -112,6 +112,161 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
                 sys.stdout.write(api.emit_ir(result.mission, kind))
         if errors:
             raise MissionError(errors)
+        return 0
+
+    _run(fmt, body)
+
+
+def _progress_printer(name: str) -> Callable[[str], None]:
+    """Stage progress on a terminal; silent in CI and when stderr is not a terminal."""
+    if os.environ.get("CI") or not sys.stderr.isatty():
+        return lambda _stage: None
+    return lambda stage: click.echo(f"  {name}: {stage}...", err=True)
+
+
+def _build_one(args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool]) -> api.BuildResult:
+    path, out, options, emit, check_only, show = args
+    progress = _progress_printer(Path(path).stem) if show else None
+    return api.build(
+        path, out, options=options, emit=emit, check_only=check_only, progress=progress
+    )
+
+
+@main.command()
+@click.argument("files", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option(
+    "-o",
+    "--out",
+    "out",
+    default="build",
+    show_default=True,
+    type=click.Path(file_okay=False),
+    help="Output folder; each mission gets DIR/<name>/.",
+)
+@click.option(
+    "--check",
+    "check_only",
+    is_flag=True,
+    help="Rebuild in memory; exit 1 if the files on disk differ.",
+)
+@click.option(
+    "--jobs",
+    "-j",
+    default=1,
+    show_default=True,
+    type=click.IntRange(1, 64),
+    help="Missions built in parallel (separate processes).",
+)
+@click.option(
+    "--emit-ir",
+    "emit_ir",
+    default="",
+    metavar="LIST",
+    help="Also write intermediate forms into DIR/<name>/ir/: mission, stl, plan, trajectory.",
+)
+@click.option(
+    "--time-limit",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Assignment MILP time limit in seconds (overrides the mission file).",
+)
+@click.option(
+    "--gap",
+    type=click.FloatRange(min=0),
+    default=None,
+    help="Assignment MILP relative gap (overrides the mission file).",
+)
+@click.option(
+    "--formulation",
+    type=click.Choice([f.value for f in Formulation]),
+    default=None,
+    help="Trajectory objective (overrides the mission file).",
+)
+@FORMAT
+def build(
+    files: tuple[str, ...],
+    out: str,
+    check_only: bool,
+    jobs: int,
+    emit_ir: str,
+    time_limit: float | None,
+    gap: float | None,
+    formulation: str | None,
+    fmt: str,
+) -> None:
+    """Build mission FILES into verified autopilot missions, an MCAP log and a manifest."""
+    emit = api.parse_emit_ir(emit_ir, allowed=api.IR_KINDS)
+    options = BuildOptions(time_limit, gap, Formulation(formulation) if formulation else None)
+
+    def body() -> int:
+        jobs_args = [(f, out, options, emit, check_only, jobs == 1) for f in files]
+        results: list[api.BuildResult] = []
+        errors: list[Diagnostic] = []
+        if jobs == 1 or len(files) == 1:
+            outcomes = []
+            for a in jobs_args:
+                try:
+                    outcomes.append(_build_one(a))
+                except MissionError as exc:
+                    errors.extend(exc.diagnostics)
+        else:
+            from concurrent.futures import ProcessPoolExecutor
+
+            with ProcessPoolExecutor(max_workers=jobs) as pool:
+                futures = [pool.submit(_build_one, a) for a in jobs_args]
+                outcomes = []
+                for fut in futures:
+                    try:
+                        outcomes.append(fut.result())
+                    except MissionError as exc:
+                        errors.extend(exc.diagnostics)
+        results.extend(outcomes)
+        stale = False
+        for r in results:
+            v = r.verdict
+            verdict = (
+                f"verified, robustness {v.robustness:.3f} m >= epsilon {v.epsilon:g} m"
+                if v is not None and v.satisfied
+                else "NOT verified"
+            )
+            total = sum(r.timings.values())
+            if check_only:
+                if r.stale:
+                    stale = True
+                    click.echo(f"{r.mission}: artefacts in {r.folder} are stale:")
+                    for line in r.stale:
+                        click.echo(f"  {line}")
+                else:
+                    click.echo(f"{r.mission}: artefacts in {r.folder} are up to date")
+            else:
+                click.echo(f"{r.mission}: {verdict}; artefacts in {r.folder}/ ({total:.1f} s)")
+        if errors:
+            raise MissionError(errors)
+        return 1 if stale else 0
+
+    _run(fmt, body)
+
+
+@main.command()
+@click.argument("file", type=click.Path(dir_okay=False))
+@click.option(
+    "--time-limit",
+    type=click.FloatRange(min=0, min_open=True),
+    default=None,
+    help="Assignment MILP time limit in seconds (overrides the mission file).",
+)
+@click.option(
+    "--gap",
+    type=click.FloatRange(min=0),
+    default=None,
+    help="Assignment MILP relative gap (overrides the mission file).",
+)
+@FORMAT
+def plan(file: str, time_limit: float | None, gap: float | None, fmt: str) -> None:
+    """Run the assignment stage only and print the Plan IR as canonical JSON."""
+
+    def body() -> int:
+        sys.stdout.write(api.plan_json(file, BuildOptions(time_limit, gap)))
         return 0
 
     _run(fmt, body)

@@ -1,0 +1,150 @@
+"""The build pipeline: the ordered stages, listed once in `STAGES`, and the BuildContext.
+
+Each stage is a function `(BuildState, BuildContext) -> BuildState` that reads the IR of the
+stages before it and adds its own (frozen dataclasses; nothing is changed in place):
+
+    load     mission file          → Mission IR
+    lower    Mission IR            → STL spec (the paper's φ plus user requirements)
+    assign   Mission IR            → Plan IR (MILP on HiGHS)
+    optimise Mission IR, Plan IR   → Trajectory IR (NLP on IPOPT)
+    verify   all of the above      → Verdict (exact robustness, limits, between samples)
+    emit     all of the above      → artefact bytes by relative path
+
+Solver modules are imported inside their stage so that `missionc check` starts fast.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from missionc import __version__
+from missionc.ir.mission import Formulation, Mission
+from missionc.ir.plan import Plan
+from missionc.ir.stl import Spec
+from missionc.ir.trajectory import Trajectory
+from missionc.ir.verdict import Verdict
+
+
+@dataclass(frozen=True)
+class BuildOptions:
+    """Command-line overrides of the mission file's solver options."""
+
+    assign_time_limit: float | None = None
+    assign_gap: float | None = None
+    formulation: Formulation | None = None
+    stop_after: str | None = None
+
+
+@dataclass
+class BuildContext:
+    """Options, the progress callback and the wall time of each stage (build_results.json)."""
+
+    options: BuildOptions = BuildOptions()
+    progress: Callable[[str], None] = lambda _msg: None
+    timings: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class BuildState:
+    source: Path
+    mission: Mission | None = None
+    spec: Spec | None = None
+    plan: Plan | None = None
+    trajectory: Trajectory | None = None
+    verdict: Verdict | None = None
+    artefacts: dict[str, bytes] | None = None
+
+
+def _need(value: Any, what: str) -> Any:
+    if value is None:
+        raise RuntimeError(f"pipeline stage needs {what}, which an earlier stage did not produce")
+    return value
+
+
+def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
+    from missionc.syntax.load import load_mission
+
+    mission = load_mission(s.source)
+    o = ctx.options
+    if o.assign_time_limit is not None or o.assign_gap is not None or o.formulation is not None:
+        solver = dataclasses.replace(
+            mission.solver,
+            assign_time_limit=o.assign_time_limit
+            if o.assign_time_limit is not None
+            else mission.solver.assign_time_limit,
+            assign_gap=o.assign_gap if o.assign_gap is not None else mission.solver.assign_gap,
+            formulation=o.formulation or mission.solver.formulation,
+        )
+        mission = dataclasses.replace(mission, solver=solver)
+    return dataclasses.replace(s, mission=mission)
+
+
+def stage_lower(s: BuildState, ctx: BuildContext) -> BuildState:
+    from missionc.stl.lower import lower
+
+    return dataclasses.replace(s, spec=lower(_need(s.mission, "the mission")))
+
+
+def stage_assign(s: BuildState, ctx: BuildContext) -> BuildState:
+    from missionc.assign import assign
+
+    return dataclasses.replace(s, plan=assign(_need(s.mission, "the mission")))
+
+
+def stage_optimise(s: BuildState, ctx: BuildContext) -> BuildState:
+    from missionc.trajectory import optimise
+
+    traj = optimise(_need(s.mission, "the mission"), _need(s.plan, "the plan"))
+    return dataclasses.replace(s, trajectory=traj)
+
+
+def stage_verify(s: BuildState, ctx: BuildContext) -> BuildState:
+    from missionc.verify import require_verified
+
+    mission, plan = _need(s.mission, "the mission"), _need(s.plan, "the plan")
+    verdict = require_verified(mission, plan, _need(s.trajectory, "the trajectory"))
+    return dataclasses.replace(s, verdict=verdict)
+
+
+def stage_emit(s: BuildState, ctx: BuildContext) -> BuildState:
+    from missionc.emit import emit_artefacts
+
+    files = emit_artefacts(
+        _need(s.mission, "the mission"),
+        _need(s.plan, "the plan"),
+        _need(s.trajectory, "the trajectory"),
+        _need(s.verdict, "the verdict"),
+        tool_version=__version__,
+    )
+    return dataclasses.replace(s, artefacts=files)
+
+
+StageFn = Callable[[BuildState, BuildContext], BuildState]
+
+STAGES: tuple[tuple[str, StageFn], ...] = (
+    ("load", stage_load),
+    ("lower", stage_lower),
+    ("assign", stage_assign),
+    ("optimise", stage_optimise),
+    ("verify", stage_verify),
+    ("emit", stage_emit),
+)
+STAGE_NAMES = tuple(name for name, _ in STAGES)
+
+
+def run(source: str | Path, ctx: BuildContext) -> BuildState:
+    """Run the stages in order (up to `ctx.options.stop_after`); MissionError stops the run."""
+    state = BuildState(Path(source))
+    for name, fn in STAGES:
+        ctx.progress(name)
+        start = time.perf_counter()
+        state = fn(state, ctx)
+        ctx.timings[name] = time.perf_counter() - start
+        if ctx.options.stop_after == name:
+            break
+    return state

@@ -1,0 +1,76 @@
+"""`missionc build`: artefacts, reproducibility, --check, atomic failure, --jobs."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+from conftest import MOCKUP, ROOT, run_cli
+
+
+def _files(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_build_writes_every_artefact(mockup_build: Path) -> None:
+    files = _files(mockup_build)
+    assert {"manifest.json", "build_results.json", "trajectory.mcap", "ir/plan.json",
+            "ir/stl.txt"} <= set(files)
+    manifest = json.loads(files["manifest.json"])
+    assert manifest["verification"]["satisfied"] is True
+    assert manifest["verification"]["robustness"] >= manifest["verification"]["epsilon"]
+    for drone in ("d1", "d2"):
+        assert any(f.startswith(f"{drone}/sortie-") and f.endswith(".plan") for f in files)
+        assert any(f.startswith(f"{drone}/sortie-") and f.endswith(".waypoints") for f in files)
+        assert f"{drone}/trajectory.csv" in files
+    assert not any(p.name.endswith(".tmp") for p in mockup_build.parent.iterdir())
+
+
+def test_second_build_in_another_process_is_byte_identical(mockup_build: Path,
+                                                            tmp_path: Path) -> None:
+    r = run_cli("build", str(MOCKUP), "-o", str(tmp_path), "--emit-ir", "plan,stl")
+    assert r.returncode == 0, r.stderr
+    a, b = _files(mockup_build), _files(tmp_path / "paper_mockup")
+    a.pop("build_results.json")
+    b.pop("build_results.json")
+    assert sorted(a) == sorted(b)
+    assert [k for k in a if a[k] != b[k]] == []
+
+
+def test_check_detects_stale_artefacts(mockup_build: Path, tmp_path: Path) -> None:
+    copy = tmp_path / "out"
+    shutil.copytree(mockup_build, copy / "paper_mockup")
+    r = run_cli("build", "--check", str(MOCKUP), "-o", str(copy), "--emit-ir", "plan,stl")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "up to date" in r.stdout
+    (copy / "paper_mockup" / "manifest.json").write_text("{}\n")
+    (copy / "paper_mockup" / "extra.txt").write_text("x")
+    r = run_cli("build", "--check", str(MOCKUP), "-o", str(copy), "--emit-ir", "plan,stl")
+    assert r.returncode == 1
+    assert "changed  manifest.json" in r.stdout and "extra    extra.txt" in r.stdout
+
+
+def test_failed_build_leaves_previous_output_untouched(mockup_build: Path,
+                                                       tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    shutil.copytree(mockup_build, out / "paper_mockup")
+    before = _files(out / "paper_mockup")
+    # the same mission with a waypoint tolerance so loose that straight legs cut the wire
+    text = MOCKUP.read_text().replace("cruise_speed: 1.5 m/s}",
+                                      "cruise_speed: 1.5 m/s, path_tolerance: 50}")
+    assert "path_tolerance: 50" in text
+    broken = tmp_path / "paper_mockup.yaml"
+    broken.write_text(text)
+    r = run_cli("build", str(broken), "-o", str(out))
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert "error[MC5" in r.stderr and "Traceback" not in r.stderr
+    assert _files(out / "paper_mockup") == before
+    assert sorted(p.name for p in out.iterdir()) == ["paper_mockup"]
+
+
+def test_invalid_mission_exits_1_and_writes_nothing(tmp_path: Path) -> None:
+    r = run_cli("build", str(ROOT / "fixtures" / "invalid" / "MC206.yaml"), "-o", str(tmp_path))
+    assert r.returncode == 1
+    assert "error[MC206]" in r.stderr
+    assert list(tmp_path.iterdir()) == []
