@@ -16,7 +16,7 @@ makespan objective is lexicographic, M first, then the distance with M fixed.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -66,6 +66,13 @@ class Layout:
     balance: float | None
     active: tuple[int, ...]
     usable: NDArray[np.bool_]
+    supply: FloatArray | None = None
+    """Flow right-hand sides (drones × nodes); by default [node = start] − [node = home]."""
+    connect: bool = True
+    """Add connectivity cuts (each drone's sorties chain from its start station)."""
+    cuts: list[tuple[int, int, float]] = field(default_factory=list)
+    """Rounded capacity cuts: (first rank, last rank, k): at least k trips touch the targets
+    ranked first … last (k = ceil(size / capacity), the paper's h(S))."""
 
     # rows
     @property
@@ -91,9 +98,18 @@ class Layout:
         return [(a, b) for a in self.active for b in self.active if a != b]
 
     @property
-    def n_rows(self) -> int:
+    def r_cuts(self) -> int:
         extra = self.n_drones + len(self.bal_pairs) if self.balance is not None else 0
         return self.r_len + extra
+
+    @property
+    def n_rows(self) -> int:
+        return self.r_cuts + len(self.cuts)
+
+    def touches(self, a: int, b: int) -> NDArray[np.bool_]:
+        """(m,) True for the trips with a target ranked in [a, b]."""
+        rk = np.where(self.pool.targets >= 0, self.geo.rank[self.pool.targets], -1)
+        return np.asarray(((rk >= a) & (rk <= b)).any(axis=1), dtype=bool)
 
     def row_bounds(self) -> tuple[FloatArray, FloatArray]:
         lo = np.full(self.n_rows, -np.inf)
@@ -101,14 +117,20 @@ class Layout:
         lo[: self.n_targets] = 1.0
         hi[: self.n_targets] = 1.0
         b = np.zeros((self.n_drones, self.n_nodes))
-        for d in range(self.n_drones):
-            b[d, self.geo.start[d]] += 1.0
-            b[d, self.geo.home[d]] -= 1.0
+        if self.supply is not None:
+            b[:] = self.supply
+        else:
+            for d in range(self.n_drones):
+                b[d, self.geo.start[d]] += 1.0
+                b[d, self.geo.home[d]] -= 1.0
         lo[self.r_flow : self.r_used] = b.ravel()
         hi[self.r_flow : self.r_used] = b.ravel()
         if self.balance is not None:
             lo[self.r_len : self.r_len + self.n_drones] = 0.0
-            hi[self.r_len + self.n_drones :] = self.balance
+            hi[self.r_len + self.n_drones : self.r_cuts] = self.balance
+        for k, (_, _, rhs) in enumerate(self.cuts):
+            lo[self.r_cuts + k] = rhs
+            hi[self.r_cuts + k] = np.inf
         return lo, hi
 
     def cost(self, r: IntArray) -> FloatArray:
@@ -130,6 +152,11 @@ class Layout:
         if self.balance is not None:
             rows.append(self.r_len + d)
             vals.append(-float(p.dist[r]))
+        ranks = [int(g.rank[j]) for j in p.targets[r] if j >= 0]
+        for k, (a, b, _) in enumerate(self.cuts):
+            if any(a <= x <= b for x in ranks):
+                rows.append(self.r_cuts + k)
+                vals.append(1.0)
         return rows, vals
 
     def fixed_columns(self) -> list[tuple[str, list[int], list[float], float, float, float, bool]]:
@@ -196,4 +223,7 @@ class Layout:
         rc -= (p.time[d] + g.refill) * y[self.r_span + d]
         if self.balance is not None:
             rc += p.dist * y[self.r_len + d]
+        for k, (a, b, _) in enumerate(self.cuts):
+            if y[self.r_cuts + k] != 0.0:
+                rc -= np.where(self.touches(a, b), y[self.r_cuts + k], 0.0)
         return np.where(self.usable[d], rc, np.inf)

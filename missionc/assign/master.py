@@ -37,6 +37,8 @@ FloatArray = NDArray[np.float64]
 MAX_NEW_PER_DRONE = 400
 MAX_CG_ROUNDS = 400
 MAX_FIXED_COLUMNS = 60_000
+MAX_CUT_ROUNDS = 30
+MAX_CUTS_PER_ROUND = 20
 SEED = 0
 
 
@@ -119,7 +121,9 @@ def _add_cols(
     )
 
 
-def column_generation(layout: Layout) -> tuple[list[tuple[int, int]], float, FloatArray, bool, int]:
+def column_generation(
+    layout: Layout, until: float | None = None
+) -> tuple[list[tuple[int, int]], float, FloatArray, bool, int]:
     """Solve the LP over the pool. Returns the generated (trip, drone) pairs, the LP value,
     the final row duals, whether pricing converged, and the number of rounds."""
     h = _highs_lp(layout)
@@ -142,14 +146,17 @@ def column_generation(layout: Layout) -> tuple[list[tuple[int, int]], float, Flo
                 has = trips[(p.targets[trips] == j).any(axis=1)]
                 if has.size:
                     seed.append((int(has[np.argmin(per[np.searchsorted(trips, has)])]), d))
-    rounds, converged, y = 0, False, np.zeros(layout.n_rows)
+    rounds, converged, y, cut_rounds = 0, False, np.zeros(layout.n_rows), 0
+    hcol: list[int] = []
     new = sorted(set(seed))
     value = np.inf
-    while rounds < MAX_CG_ROUNDS:
-        for r, d in new:
-            if (r, d) not in have:
-                have.add((r, d))
-                pairs.append((r, d))
+    while rounds < MAX_CG_ROUNDS and (until is None or time.monotonic() < until):
+        new = [pr for pr in dict.fromkeys(new) if pr not in have]
+        base = int(h.getNumCol())
+        for k, pr in enumerate(new):
+            have.add(pr)
+            pairs.append(pr)
+            hcol.append(base + k)
         _add_cols(h, [(*layout.trip_entries(r, d), float(cost[r]), 0.0, 1.0) for r, d in new])
         h.run()
         if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
@@ -165,9 +172,59 @@ def column_generation(layout: Layout) -> tuple[list[tuple[int, int]], float, Flo
                 best = neg[np.lexsort((neg, rc[neg]))][:MAX_NEW_PER_DRONE]
                 new += [(int(r), d) for r in best if (int(r), d) not in have]
         if not new:
+            if cut_rounds < MAX_CUT_ROUNDS and _separate(h, layout, pairs, hcol):
+                cut_rounds += 1
+                continue
             converged = True
             break
     return pairs, value, y, converged, rounds
+
+
+def _separate(
+    h: highspy.Highs, layout: Layout, pairs: list[tuple[int, int]], hcol: list[int]
+) -> bool:
+    """Add the most violated rounded capacity cuts over windows of consecutive ranks to the
+    LP (and to `layout.cuts`); True when some were added."""
+    if not pairs or layout.n_targets == 0:
+        return False
+    x = np.array(h.getSolution().col_value, dtype=np.float64)[np.array(hcol, dtype=np.int64)]
+    live = np.nonzero(x > 1e-9)[0]
+    trips = np.array([pairs[k][0] for k in live], dtype=np.int64)
+    sizes = layout.pool.size[np.any(layout.usable, axis=0)]
+    cap = int(sizes.max()) if sizes.size else 0
+    if cap == 0 or trips.size == 0:
+        return False
+    n = layout.n_targets
+    tg = layout.pool.targets[trips]
+    rk = np.where(tg >= 0, layout.geo.rank[np.maximum(tg, 0)], -1)
+    ind = np.zeros((trips.size, n + 1))
+    for c in range(rk.shape[1]):
+        ok = rk[:, c] >= 0
+        ind[np.nonzero(ok)[0], rk[ok, c] + 1] = 1.0
+    cum = np.cumsum(ind, axis=1)
+    have = {(a, b) for a, b, _ in layout.cuts}
+    found: list[tuple[float, int, int, float]] = []
+    for length in range(cap + 1, min(n, 6 * cap) + 1):
+        rhs = float(-(-length // cap))
+        a = np.arange(0, n - length + 1)
+        touch = (cum[:, a + length] - cum[:, a]) > 0.5
+        lhs = (x[live][:, None] * touch).sum(axis=0)
+        for k in np.nonzero(lhs < rhs - 1e-6)[0]:
+            if (int(a[k]), int(a[k]) + length - 1) not in have:
+                found.append((float(lhs[k] - rhs), int(a[k]), int(a[k]) + length - 1, rhs))
+    if not found:
+        return False
+    found.sort()
+    added = found[:MAX_CUTS_PER_ROUND]
+    inf = highspy.kHighsInf
+    for _, a_, b_, rhs in added:
+        touch = layout.touches(a_, b_)
+        cols = [hcol[k] for k, (r, _) in enumerate(pairs) if touch[r]]
+        h.addRow(rhs, inf, len(cols), np.array(cols, dtype=np.int32), np.ones(len(cols)))
+        layout.cuts.append((a_, b_, rhs))
+        row = int(h.getNumRow()) - 1
+        _add_cols(h, [([row], [1.0], ART_COST, 0.0, np.inf)])
+    return True
 
 
 @dataclass
@@ -280,7 +337,7 @@ def solve_mip(
         res.solution_loader.load_vars()
         chosen = [pr for k, pr in enumerate(mip.pairs) if pyo.value(mip.model.x[k]) > 0.5]
         added = 0
-        for d in range(layout.n_drones):
+        for d in range(layout.n_drones if layout.connect else 0):
             for comp in _components(layout, chosen, d):
                 inside = [
                     k
@@ -317,7 +374,7 @@ def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
     the MIP over every usable pair, has no solution); "no_solution" when the solver found
     no plan within its limits without proving that none exists."""
     deadline = time.monotonic() + time_limit
-    pairs, lp_value, y, converged, rounds = column_generation(layout)
+    pairs, lp_value, y, converged, rounds = column_generation(layout, deadline)
 
     def result(
         chosen: list[tuple[int, int]], obj: float, bound: float, status: str, n_cols: int

@@ -16,16 +16,22 @@ is the problem solved again with the reserves allowed to work.
 from __future__ import annotations
 
 import dataclasses
+import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from missionc.assign.columns import Layout, with_ferries
-from missionc.assign.master import MasterResult, solve_master
+from missionc.assign.master import MasterResult, column_generation, solve_master
 from missionc.assign.schedule import drone_plans, total_length
 from missionc.assign.trips import Geometry, TripPool, geometry, trip_pool
+from missionc.assign.twostage import selection_layout, subpool
 from missionc.diagnostics import DiagnosticSink
 from missionc.ir.mission import DroneRole, Mission, ObjectiveKind
 from missionc.ir.plan import Plan, SolveStatus
+
+JOINT_LIMIT = 20_000
+"""Largest (trips × drones) solved by the per-drone model directly; above, two stages."""
 
 _STATUS = {
     "optimal": SolveStatus.OPTIMAL,
@@ -139,13 +145,121 @@ def _over_horizon(
     )
 
 
+@dataclass(frozen=True, slots=True)
+class Outcome:
+    """What the stage decided: trips per drone (pool indices), objective and bound in the
+    objective's unit (metres, or seconds of makespan), solver status, and how."""
+
+    chosen: tuple[tuple[int, ...], ...]
+    objective: float
+    bound: float
+    status: str
+    method: str
+    n_columns: int
+
+
+def _ok(res: MasterResult) -> bool:
+    return bool(res.chosen) and res.status in _STATUS
+
+
+def _joint(
+    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float, gap: float
+) -> Outcome:
+    """Per-drone master over the whole pool; makespan lexicographically, then distance."""
+    makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
+    res = solve_master(layout(mission, geo, pool, reserves=reserves), _left(until), gap)
+    if not _ok(res):
+        return Outcome((), np.inf, res.bound, res.status, "joint", res.n_columns)
+    if not makespan:
+        return Outcome(res.chosen, res.objective, res.bound, res.status, "joint", res.n_columns)
+    period = mission.timing.period
+    chosen = res.chosen
+    capped = dataclasses.replace(geo, horizon=round(res.objective))
+    res_d = solve_master(
+        layout(mission, capped, pool, reserves=reserves, makespan=False), _left(until), gap
+    )
+    if _ok(res_d):
+        chosen = res_d.chosen
+    return Outcome(
+        chosen, res.objective * period, res.bound * period, res.status, "joint", res.n_columns
+    )
+
+
+def _makespan_bound(
+    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float
+) -> float:
+    """A lower bound on the makespan (periods): the converged LP of the per-drone model,
+    else the longest single-target sortie."""
+    lay = layout(mission, geo, pool, reserves=reserves, makespan=True)
+    _, value, _, converged, _ = column_generation(lay, until=until)
+    n = len(mission.targets)
+    single = 0
+    for j in range(n):
+        single = max(
+            single,
+            min(
+                int(geo.t_st[d][s, j]) + geo.install + int(geo.t_tn[d][j, e])
+                for d in range(len(mission.drones))
+                for s in range(geo.n_stations)
+                for e in range(len(geo.node_names))
+            ),
+        )
+    return max(float(np.ceil(value - 1e-6)) if converged else 0.0, float(single))
+
+
+def _two_stage(
+    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float, gap: float
+) -> Outcome:
+    """Select trips for the fleet, then give them to drones (see `twostage`)."""
+    makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
+    sel = solve_master(selection_layout(mission, geo, pool, reserves=reserves), _left(until), gap)
+    if not _ok(sel):
+        return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
+    trips = tuple(r for r in sel.chosen[0] if pool.size[r] > 0)
+    sub, keep = subpool(pool, trips)
+    res = solve_master(layout(mission, geo, sub, reserves=reserves), _left(until), gap)
+    if not _ok(res):
+        return Outcome((), np.inf, sel.bound, "no_solution", "two-stage", sel.n_columns)
+    n_cols = sel.n_columns + res.n_columns
+    if not makespan:
+        chosen = tuple(tuple(int(keep[r]) for r in per) for per in res.chosen)
+        bound = min(sel.bound, res.objective) if sel.certified else 0.0
+        obj = res.objective
+        status = _status(obj, bound, gap, sel.status, res.status)
+        return Outcome(chosen, obj, bound, status, "two-stage", n_cols)
+    period = mission.timing.period
+    capped = dataclasses.replace(geo, horizon=round(res.objective))
+    res_d = solve_master(
+        layout(mission, capped, sub, reserves=reserves, makespan=False), _left(until), gap
+    )
+    per_sub = res_d.chosen if _ok(res_d) else res.chosen
+    chosen = tuple(tuple(int(keep[r]) for r in per) for per in per_sub)
+    lb = _makespan_bound(mission, geo, pool, reserves, until)
+    obj, bound = res.objective * period, min(lb, res.objective) * period
+    status = _status(obj, bound, gap, "optimal", res.status)
+    return Outcome(chosen, obj, bound, status, "two-stage", n_cols)
+
+
+def _status(obj: float, bound: float, gap: float, *statuses: str) -> str:
+    if (obj - bound) <= max(gap * abs(obj), 1e-6):
+        return "optimal"
+    if "time_limit" in statuses:
+        return "time_limit"
+    return "gap_limit"
+
+
+def _left(until: float) -> float:
+    return max(1.0, until - time.monotonic())
+
+
 def solve(
     mission: Mission, time_limit: float | None = None, gap: float | None = None
-) -> tuple[Plan, MasterResult, Layout]:
+) -> tuple[Plan, Outcome]:
     """Run the stage; see the module docstring."""
     sink = DiagnosticSink()
     tl = mission.solver.assign_time_limit if time_limit is None else time_limit
     g = mission.solver.assign_gap if gap is None else gap
+    until = time.monotonic() + tl
     geo = geometry(mission)
     if not mission.drones:
         sink.error("MC302", "the mission has no drone to install the diverters", mission.span)
@@ -153,50 +267,40 @@ def solve(
     _unreachable(mission, geo, sink)
     sink.check()
     pool = with_ferries(trip_pool(mission, geo), geo)
-    makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
-    reserves = False
-    lay = layout(mission, geo, pool, reserves=False)
-    res = solve_master(lay, tl, g)
+    small = len(pool) * len(mission.drones) <= JOINT_LIMIT
     has_reserve = any(d.role is DroneRole.RESERVE for d in mission.drones)
-    if res.status in ("infeasible", "no_solution") and has_reserve:
-        reserves = True
-        lay = layout(mission, geo, pool, reserves=True)
-        res = solve_master(lay, tl, g)
-    first = res
-    if makespan and res.chosen and res.status in _STATUS:
-        # second objective: the shortest plan within the makespan found
-        capped = dataclasses.replace(geo, horizon=round(res.objective))
-        lay_d = layout(mission, capped, pool, reserves=reserves, makespan=False)
-        res_d = solve_master(lay_d, tl, g)
-        if res_d.chosen and res_d.status in _STATUS:
-            res, lay = res_d, lay_d
-    if res.status in ("infeasible", "no_solution"):
-        _over_horizon(mission, geo, pool, tl, g, sink, proven=res.status == "infeasible")
+    out = Outcome((), np.inf, np.inf, "no_solution", "none", 0)
+    for reserves in (False, True) if has_reserve else (False,):
+        if small:
+            out = _joint(mission, geo, pool, reserves, until, g)
+        else:
+            out = _two_stage(mission, geo, pool, reserves, until, g)
+            if not out.chosen and out.status != "infeasible":
+                out = _joint(mission, geo, pool, reserves, until, g)
+        if out.chosen:
+            break
+    if not out.chosen and out.status in ("infeasible", "no_solution"):
+        _over_horizon(mission, geo, pool, tl, g, sink, proven=out.status == "infeasible")
         sink.check()
-    if res.status not in _STATUS or not res.chosen:
+    if not out.chosen or out.status not in _STATUS:
         sink.error(
             "MC303",
-            f"the assignment solver failed (status {res.status}) within {tl:g} s",
+            f"the assignment solver failed (status {out.status}) within {tl:g} s",
             mission.span,
             hint="raise solver.assignment.time_limit or loosen solver.assignment.gap",
         )
         sink.check()
-    plans = drone_plans(mission, geo, pool, res.chosen)
-    if makespan:
-        period = mission.timing.period
-        obj, bound, status = first.objective * period, first.bound * period, first.status
-    else:
-        obj, bound, status = float(res.objective), float(res.bound), res.status
-    gap_value = max(0.0, (obj - bound) / max(abs(obj), 1e-9))
+    plans = drone_plans(mission, geo, pool, out.chosen)
+    gap_value = max(0.0, (out.objective - out.bound) / max(abs(out.objective), 1e-9))
     plan = Plan(
         mission=mission.name,
         objective_kind=mission.objective.kind,
-        objective=obj,
-        bound=bound,
+        objective=float(out.objective),
+        bound=float(min(out.bound, out.objective)),
         gap=gap_value,
-        status=_STATUS[status],
+        status=_STATUS[out.status],
         drones=plans,
         total_distance=total_length(plans),
         makespan=max((p.finish for p in plans), default=0.0),
     )
-    return plan, res, lay
+    return plan, out
