@@ -106,6 +106,7 @@ def build_sorties(
                 mission.timing.sample_period,
                 profile.min_takeoff_climb,
                 profile.takeoff_speed,
+                profile.descent,
             )
             start = sortie_start(mission, sortie, previous)
             sm = build_sortie(mission, sortie, path, profile, start)
@@ -126,6 +127,19 @@ def build_sorties(
                     )
                 )
             diags.extend(_speed_check(mission, sm, where))
+            nxt = [x for x in dp.sorties if x.index > sortie.index]
+            if nxt and sm.flown.land > sortie.refill_end + 1e-6:
+                diags.append(
+                    Diagnostic(
+                        "MC503",
+                        f"{where}: the autopilot's landing descent ends at t = "
+                        f"{sm.flown.land:.2f} s, after the refill should end "
+                        f"(t = {sortie.refill_end:g} s)",
+                        mission.drone(dp.drone).span,
+                        "the firmware lands slower than the trajectory descends; "
+                        "lower the approach height or give the refill more time",
+                    )
+                )
             builds[(dp.drone, sortie.index)] = SortieBuild(sm, dev, t_dev, whole)
             previous = sortie
     return builds, diags

@@ -32,6 +32,8 @@ class FirmwareProfile:
     min_speed: float = 0.0
     min_takeoff_climb: float = 1.0
     takeoff_speed: float = 1.5
+    descent: tuple[float, float, float] = (1.5, 0.5, 10.0)
+    """Landing: descent speed, landing speed, and the height below which it is used."""
 
     def frames_for(self, command: int) -> frozenset[int] | None:
         """Frames accepted for `command`, or None when the firmware rejects the command."""
@@ -70,6 +72,7 @@ ARDUPILOT = FirmwareProfile(
     # Take-offs lower than about a metre are unreliable (the vehicle may disarm again).
     min_takeoff_climb=1.0,
     takeoff_speed=2.5,  # WPNAV_SPEED_UP default
+    descent=(1.5, 0.5, 10.0),  # WPNAV_SPEED_DN, LAND_SPEED, LAND_ALT_LOW defaults
 )
 
 PX4 = FirmwareProfile(
@@ -91,6 +94,9 @@ PX4 = FirmwareProfile(
     # MIS_TAKEOFF_ALT (default 2.5 m) is the lowest altitude PX4 takes off to.
     min_takeoff_climb=2.5,
     takeoff_speed=1.5,  # MPC_TKO_SPEED default
+    # MPC_Z_V_AUTO_DN, MPC_LAND_SPEED defaults; PX4 slows down between MPC_LAND_ALT1 (10 m)
+    # and MPC_LAND_ALT2 (5 m), taken here as a step at 7.5 m.
+    descent=(1.5, 0.7, 7.5),
 )
 
 PROFILES = {Firmware.ARDUPILOT: ARDUPILOT, Firmware.PX4: PX4}

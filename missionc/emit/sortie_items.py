@@ -116,6 +116,8 @@ def build_sortie(
         if node.kind is NodeKind.LAND:
             items.append(nav(Cmd.NAV_LAND, i, 0.0, f"land at {sortie.end_station}"))
             break
+        if node.kind is NodeKind.DESCENT:  # part of NAV_LAND's descent
+            continue
         speed = round(max(speeds[i - 2], 0.0), SPEED_DECIMALS)
         if speed > 0 and speed != speed_now:
             items.append(

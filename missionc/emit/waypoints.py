@@ -6,13 +6,15 @@ targets, the point above the landing spot, landing), each with its arrival time 
 plan and a hold time.
 
 The autopilot model: it climbs vertically from the pad to the take-off altitude at the
-firmware's take-off speed, waits there for the planned departure, flies
-straight legs at constant speed between consecutive waypoints (arriving at the planned
-time), waits `hold` seconds at a waypoint, flies level to above the landing spot and
-descends vertically. A leg slower than `MIN_LEG_SPEED` is flown at that speed after a wait
-at its start. Waypoints are chosen by a Douglas–Peucker split on the space-time curve: a
-leg is split at the sample farthest (at equal times) from the model until every sample
-between take-off climb and landing descent is within the tolerance.
+firmware's take-off speed and waits there for the planned departure; it flies straight legs
+at constant speed between consecutive waypoints, arriving at the planned times, and waits
+`hold` seconds at a waypoint; a leg slower than `MIN_LEG_SPEED` is flown at that speed after
+a wait at its start. The waypoints follow the trajectory to above the landing spot and down
+to `LAND_FLARE` over it; NAV_LAND descends the rest at the firmware's landing speed, so the
+path may land a little later than planned. Waypoints are chosen by a Douglas–Peucker split
+on the space-time curve: a leg is split at the sample farthest (at equal times) from the
+model until every sample from the first leg after the climb to the landing flare is within
+the tolerance.
 """
 
 from __future__ import annotations
@@ -32,12 +34,18 @@ MIN_LEG_SPEED = 0.2
 """m/s: slowest leg speed an autopilot is asked for (ArduPilot ignores slower speeds)."""
 
 
+LAND_FLARE = 1.0
+"""m: waypoints follow the trajectory's descent down to this height above the landing spot;
+NAV_LAND flies the last part at the firmware's landing speed."""
+
+
 class NodeKind(enum.Enum):
     PAD = "pad"
     TAKEOFF = "takeoff"
     WAYPOINT = "waypoint"
     HOLD = "hold"
     PRELAND = "preland"
+    DESCENT = "descent"  # where the landing descent slows down (model only, no item)
     LAND = "land"
 
 
@@ -130,12 +138,15 @@ def reduce_sortie(
     sample_period: float,
     min_climb: float = 1.0,
     climb_speed: float = 1.5,
+    descent: tuple[float, float, float] = (1.5, 0.5, 10.0),
 ) -> SortiePath:
     """The kept waypoints of one sortie (see the module docstring for the model).
 
     `times`, `positions`: the drone's dense samples over the whole horizon at `sample_period`;
     `min_climb`: the lowest take-off the firmware flies (it climbs at least that high);
-    `climb_speed`: its vertical speed during take-off."""
+    `climb_speed`: its vertical speed during take-off; `descent`: its landing descent (fast
+    speed, landing speed, height above the ground below which it lands at landing speed).
+    The path lands when that descent ends, which may differ from the planned landing."""
     pos = np.asarray(positions, dtype=np.float64)
     i0 = _index(sortie.takeoff, sample_period)
     i_land = _index(sortie.land, sample_period)
@@ -165,6 +176,10 @@ def reduce_sortie(
     off_b = np.nonzero(back > tol)[0]
     j = last + (int(off_b[-1]) + 1 if off_b.size else 0)
     j = min(max(j, after + 1), i_land - 1)
+    # Waypoints follow the descent down to LAND_FLARE above the landing spot; NAV_LAND does
+    # the rest at the firmware's landing speed.
+    low = np.nonzero(pos[j:i_land, 2] <= land[2] + LAND_FLARE)[0]
+    j = j + int(low[0]) if low.size else i_land - 1
     preland = np.array([land[0], land[1], pos[j, 2]])
 
     nodes: list[PathNode] = [PathNode(float(times[i0]), _vec(pad), NodeKind.PAD)]
@@ -189,11 +204,23 @@ def reduce_sortie(
             )
         )
         cur_i, cur_p = he, pos[hs]
-    if j > after:
-        for k, p in _split(times, pos, cur_i, cur_p, j, preland, tol):
-            nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
-        nodes.append(PathNode(float(times[j]), _vec(preland), NodeKind.PRELAND))
-    nodes.append(PathNode(float(times[i_land]), _vec(land), NodeKind.LAND))
+    if j <= after:  # no room for a level approach: land straight from the last point
+        nodes.append(PathNode(float(times[i_land]), _vec(land), NodeKind.LAND))
+        return SortiePath(sortie.drone, sortie.index, tuple(_slow_leg_holds(nodes)))
+    for k, p in _split(times, pos, cur_i, cur_p, j, preland, tol):
+        nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
+    nodes.append(PathNode(float(times[j]), _vec(preland), NodeKind.PRELAND))
+    # The descent runs at the firmware's speeds: fast down to `slow_below` above the ground
+    # spot, then at the landing speed.
+    fast_speed, slow_speed, slow_below = descent
+    drop = max(0.0, float(preland[2] - land[2]))
+    fast = max(0.0, drop - slow_below)
+    t = float(times[j]) + fast / fast_speed
+    if fast > 0:
+        mid = (land[0], land[1], float(land[2]) + min(drop, slow_below))
+        nodes.append(PathNode(t, (float(mid[0]), float(mid[1]), mid[2]), NodeKind.DESCENT))
+    t += min(drop, slow_below) / slow_speed
+    nodes.append(PathNode(t, _vec(land), NodeKind.LAND))
     return SortiePath(sortie.drone, sortie.index, tuple(_slow_leg_holds(nodes)))
 
 

@@ -60,7 +60,7 @@ def test_holds_are_kept_inside_the_targets_for_the_whole_visit() -> None:
             kinds = [n.kind for n in path.nodes]
             assert kinds[:2] == [NodeKind.PAD, NodeKind.TAKEOFF] and kinds[-1] is NodeKind.LAND
             assert [n.target for n in path.nodes if n.kind is NodeKind.HOLD] == list(s.targets)
-            assert path.takeoff == s.takeoff and path.land == s.land
+            assert path.takeoff == s.takeoff and s.land <= path.land <= s.refill_end + 1.5
 
 
 def test_take_off_is_vertical_and_landing_descends_vertically() -> None:
