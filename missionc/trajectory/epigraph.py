@@ -32,6 +32,7 @@ from missionc.ir.mission import Mission
 from missionc.ir.trajectory import SolverReport
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.primitives import ENERGY_GAIN, VELOCITY_GAIN
+from missionc.trajectory.requirements import add_requirement_rows
 from missionc.trajectory.terms import Terms
 from missionc.trajectory.windows import DroneWindows
 
@@ -172,6 +173,7 @@ def build_rows(
             lb = np.where(side == 0, -INF, hi)
             ub = np.where(side == 0, lo, INF)
             rows.add(cols, vals, lb, ub, f"clearance of `{name}` from obstacle `{obs.name}`")
+    add_requirement_rows(mission, lay, rows, nlp_stride)
     return rows
 
 

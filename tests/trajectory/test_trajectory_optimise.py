@@ -101,3 +101,22 @@ def test_smooth_formulation_verifies() -> None:
     traj = optimise(ms, plan)
     assert traj.formulation == "smooth"
     assert verify(ms, plan, traj).robustness >= m.safety.epsilon
+
+
+def test_binding_requirement_is_carried() -> None:
+    from missionc.ir.mission import Requirement
+    from missionc.ir.span import NO_SPAN
+    from missionc.syntax.formula import parse_formula
+
+    m, plan = _plan()
+    text = "always[0, T] (z(d1) <= 3.15)"  # the target box of d1 reaches 3.3
+    f = parse_formula(text, lambda a, b: NO_SPAN, m.timing.horizon)
+    mr = dataclasses.replace(m, requirements=(Requirement("low", text, f),))
+    traj, log = optimise_logged(mr, plan)
+    v = verify(mr, plan, traj)
+    assert v.satisfied, [d.message for d in v.diagnostics]
+    req = next(c for c in v.clauses if c.name == "req[low]")
+    assert req.robustness >= m.safety.epsilon
+    # the requirement now limits d1's robustness (below the 0.3 m of the hold box)
+    assert log.solutions[0].rho < 0.25
+    assert any("requirement `low`" in b for b in log.solutions[0].bottleneck)
