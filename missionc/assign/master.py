@@ -385,13 +385,15 @@ def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
     if converged and (not np.isfinite(lp_value) or lp_value >= ART_COST * 0.5):
         return result([], np.inf, np.inf, "infeasible", len(pairs))
     mip = build_mip(layout, pairs)
-    status, chosen, obj, bound = solve_mip(layout, mip, deadline, gap)
+    status, chosen, obj, _bound = solve_mip(layout, mip, deadline, gap)
     n_cols = len(pairs)
     if not converged:
-        # no valid bound over the pool: report what the restricted MIP proved
+        # no valid bound over the pool (pricing did not finish): the trivial bound 0
         if status == "infeasible":
             status = "no_solution"
-        return result(chosen, obj, min(bound, obj), status, n_cols)
+        elif status == "optimal":
+            status = "gap_limit"
+        return result(chosen, obj, 0.0, status, n_cols)
     tol = max(1e-6, gap * max(abs(obj), 1.0)) if chosen else 0.0
     if chosen and obj - lp_value <= tol:
         return result(chosen, obj, min(lp_value, obj), status, n_cols)

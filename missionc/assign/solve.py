@@ -32,6 +32,9 @@ from missionc.ir.plan import Plan, SolveStatus
 
 JOINT_LIMIT = 20_000
 """Largest (trips × drones) solved by the per-drone model directly; above, two stages."""
+JOINT_FALLBACK_LIMIT = 400_000
+"""Largest (trips × drones) for which the per-drone model also runs, in the time left,
+when the two stages did not prove optimality."""
 
 _STATUS = {
     "optimal": SolveStatus.OPTIMAL,
@@ -98,8 +101,10 @@ def _over_horizon(
     sink: DiagnosticSink,
     *,
     proven: bool,
-) -> None:
-    """MC301: solve again without the horizon to say by how much and who is the bottleneck."""
+) -> Outcome:
+    """MC301: solve again without the horizon to say by how much and who is the bottleneck.
+    When that plan fits the horizon after all (the first solve only ran out of time), it is
+    returned as the outcome (status time_limit) and nothing is reported."""
     period = mission.timing.period
     relaxed = dataclasses.replace(geo, horizon=geo.horizon * 50 + 10_000)
     res = solve_master(
@@ -114,6 +119,11 @@ def _over_horizon(
         plans = drone_plans(mission, relaxed, pool, res.chosen)
         worst = max(plans, key=lambda p: (p.finish, p.drone))
         over = worst.finish - mission.timing.horizon
+        if over <= 0:
+            dist = float(sum(pool.dist[r] for per in res.chosen for r in per))
+            makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
+            obj = worst.finish if makespan else dist
+            return Outcome(res.chosen, obj, 0.0, "time_limit", "relaxed", res.n_columns)
         msg += (
             f": the quickest plan found needs {worst.finish:g} s ({over:g} s too long), "
             f"drone `{worst.drone}` finishes last"
@@ -143,6 +153,7 @@ def _over_horizon(
         hint="raise timing.horizon, add drones or stations, or raise the capacity",
         notes=tuple(notes),
     )
+    return Outcome((), np.inf, np.inf, "infeasible", "relaxed", res.n_columns)
 
 
 @dataclass(frozen=True, slots=True)
@@ -240,6 +251,26 @@ def _two_stage(
     return Outcome(chosen, obj, bound, status, "two-stage", n_cols)
 
 
+def _better(a: Outcome, b: Outcome, gap: float) -> Outcome:
+    """The better plan of two solves of the same problem, with the best of their bounds."""
+    bound = max(
+        a.bound if a.chosen or a.status == "infeasible" else 0.0, b.bound if b.chosen else 0.0
+    )
+    best = b if b.chosen and (not a.chosen or b.objective < a.objective - 1e-9) else a
+    if not best.chosen:
+        return best
+    bound = min(bound, best.objective)
+    status = _status(best.objective, bound, gap, a.status, b.status)
+    return Outcome(
+        best.chosen,
+        best.objective,
+        bound,
+        status,
+        f"{a.method}+{b.method}",
+        a.n_columns + b.n_columns,
+    )
+
+
 def _status(obj: float, bound: float, gap: float, *statuses: str) -> str:
     if (obj - bound) <= max(gap * abs(obj), 1e-6):
         return "optimal"
@@ -275,12 +306,13 @@ def solve(
             out = _joint(mission, geo, pool, reserves, until, g)
         else:
             out = _two_stage(mission, geo, pool, reserves, until, g)
-            if not out.chosen and out.status != "infeasible":
-                out = _joint(mission, geo, pool, reserves, until, g)
+            joint_ok = len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT
+            if out.status != "optimal" and out.status != "infeasible" and joint_ok:
+                out = _better(out, _joint(mission, geo, pool, reserves, until, g), g)
         if out.chosen:
             break
     if not out.chosen and out.status in ("infeasible", "no_solution"):
-        _over_horizon(mission, geo, pool, tl, g, sink, proven=out.status == "infeasible")
+        out = _over_horizon(mission, geo, pool, tl, g, sink, proven=out.status == "infeasible")
         sink.check()
     if not out.chosen or out.status not in _STATUS:
         sink.error(
