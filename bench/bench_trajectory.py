@@ -1,8 +1,8 @@
 """Trajectory benchmark: NLP time, iterations, robustness and energy.
 
 - paper_mockup and line_1span (fixtures, plans from the assignment stage): both formulations
-  (epigraph, smooth), energy weight 0 and the fixture's weight; targets: mock-up < 5 s,
-  line_1span < 60 s of trajectory optimisation.
+  (epigraph, smooth), energy weight 0 and the fixture's weight, and the epigraph solved as one
+  joint NLP instead of per drone; targets: mock-up < 5 s, line_1span < 60 s.
 - growth: generated straight lines of 1, 2 and 4 spans (epigraph, decomposed per drone).
 The robustness reported is the verifier's (exact, at T_s, with the checks between samples).
 Writes bench/results/trajectory.json and trajectory.md. `MISSIONC_BENCH_SMOOTH_MAX_S` (default
@@ -138,6 +138,11 @@ def bench_mission(mission: Mission, smooth_max_s: float) -> dict[str, Any]:
             )
             out[key] = run_case(_variant(mission, form, w), plan, cap)
             print(key, out[key], flush=True)
+    # one NLP over all drones instead of per drone + conflict re-solves
+    w = mission.objective.energy_weight
+    key = f"epigraph_joint_w{w:g}"
+    out[key] = run_case(mission, plan, TrajectorySettings(decompose=False))
+    print(key, out[key], flush=True)
     return out
 
 
