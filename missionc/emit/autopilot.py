@@ -27,6 +27,8 @@ from missionc.verify.safety import check_safety
 
 FloatArray = NDArray[np.float64]
 
+CATCH_UP = 0.95
+"""Fraction of the drone's speed limit a leg may use to catch up after a slow take-off."""
 COORDINATE_RESOLUTION = 0.02
 """m: what 1e-7 degree and millimetre altitudes can represent (≈ 1.1 cm, rounded up)."""
 
@@ -107,6 +109,7 @@ def build_sorties(
                 profile.min_takeoff_climb,
                 profile.takeoff_speed,
                 profile.descent,
+                CATCH_UP * float(np.linalg.norm(mission.drone(dp.drone).v_max)),
             )
             start = sortie_start(mission, sortie, previous)
             sm = build_sortie(mission, sortie, path, profile, start)

@@ -139,6 +139,7 @@ def reduce_sortie(
     min_climb: float = 1.0,
     climb_speed: float = 1.5,
     descent: tuple[float, float, float] = (1.5, 0.5, 10.0),
+    max_speed: float = float("inf"),
 ) -> SortiePath:
     """The kept waypoints of one sortie (see the module docstring for the model).
 
@@ -146,7 +147,8 @@ def reduce_sortie(
     `min_climb`: the lowest take-off the firmware flies (it climbs at least that high);
     `climb_speed`: its vertical speed during take-off; `descent`: its landing descent (fast
     speed, landing speed, height above the ground below which it lands at landing speed).
-    The path lands when that descent ends, which may differ from the planned landing."""
+    The path lands when that descent ends, which may differ from the planned landing.
+    `max_speed`: the fastest the drone may fly to catch up after a slow take-off."""
     pos = np.asarray(positions, dtype=np.float64)
     i0 = _index(sortie.takeoff, sample_period)
     i_land = _index(sortie.land, sample_period)
@@ -187,26 +189,30 @@ def reduce_sortie(
     t_top = float(times[i0]) + float(climb[2] - pad[2]) / climb_speed
     wait = max(0.0, float(times[c]) - t_top)
     nodes.append(PathNode(t_top, _vec(climb), NodeKind.TAKEOFF, hold=wait))
-    # The first leg starts at the climb top; the split measures it from the trajectory point
-    # at that time, so the tolerance governs the legs and not the take-off offset (which the
-    # vertical climb imposes and the safety check judges).
-    cur_i, cur_p = c, pos[c]
+    # The first leg starts at the climb top, off the trajectory when the trajectory leaves the
+    # pad sideways; the split then keeps trajectory points until the path has caught up, and
+    # `_finish` drops those the drone cannot reach in time.
+    cur_i, cur_p = c, climb
     for hs, he, visit in holds:
-        for k, p in _split(times, pos, cur_i, cur_p, hs, pos[hs], tol):
+        # The autopilot hovers still; the trajectory may drift inside the target box during
+        # the hold. Hovering midway between where it starts and ends halves the offset at
+        # both ends (a point of the box: the box is convex).
+        spot = 0.5 * (pos[hs] + pos[he])
+        for k, p in _split(times, pos, cur_i, cur_p, hs, spot, tol):
             nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
         nodes.append(
             PathNode(
                 float(times[hs]),
-                _vec(pos[hs]),
+                _vec(spot),
                 NodeKind.HOLD,
                 hold=float(times[he] - times[hs]),
                 target=visit.target,
             )
         )
-        cur_i, cur_p = he, pos[hs]
+        cur_i, cur_p = he, spot
     if j <= after:  # no room for a level approach: land straight from the last point
         nodes.append(PathNode(float(times[i_land]), _vec(land), NodeKind.LAND))
-        return SortiePath(sortie.drone, sortie.index, tuple(_slow_leg_holds(nodes)))
+        return _finish(sortie, nodes, max_speed)
     for k, p in _split(times, pos, cur_i, cur_p, j, preland, tol):
         nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
     nodes.append(PathNode(float(times[j]), _vec(preland), NodeKind.PRELAND))
@@ -221,7 +227,22 @@ def reduce_sortie(
         nodes.append(PathNode(t, (float(mid[0]), float(mid[1]), mid[2]), NodeKind.DESCENT))
     t += min(drop, slow_below) / slow_speed
     nodes.append(PathNode(t, _vec(land), NodeKind.LAND))
-    return SortiePath(sortie.drone, sortie.index, tuple(_slow_leg_holds(nodes)))
+    return _finish(sortie, nodes, max_speed)
+
+
+def _finish(sortie: Sortie, nodes: list[PathNode], max_speed: float) -> SortiePath:
+    """Drop the waypoints a late take-off cannot reach in time at `max_speed` (the first
+    reachable one is where the path catches up with the plan), then add slow-leg waits."""
+    top = nodes[1]
+    k = 2
+    while (
+        k < len(nodes) - 1
+        and nodes[k].kind is NodeKind.WAYPOINT
+        and (nodes[k].time - top.depart) * max_speed
+        < float(np.linalg.norm(np.subtract(nodes[k].position, top.position)))
+    ):
+        k += 1
+    return SortiePath(sortie.drone, sortie.index, tuple(_slow_leg_holds(nodes[:2] + nodes[k:])))
 
 
 def _vec(p: FloatArray) -> Vec3:
@@ -276,9 +297,14 @@ def cruise_window(path: SortiePath) -> tuple[float, float]:
 def deviation(
     path: SortiePath, times: FloatArray, positions: FloatArray, window: tuple[float, float]
 ) -> tuple[float, float]:
-    """Largest distance between the model and the trajectory over `window`, and its time."""
+    """Largest distance between the model and the trajectory over `window` (outside the
+    target holds, where the autopilot hovers at one point of the box while the trajectory
+    may move inside it), and its time."""
     t0, t1 = window
     mask = (times >= t0 - 1e-9) & (times <= t1 + 1e-9)
+    for n in path.nodes:
+        if n.kind is NodeKind.HOLD:
+            mask &= ~((times > n.time + 1e-9) & (times < n.depart - 1e-9))
     if not mask.any():
         return 0.0, t0
     err = np.linalg.norm(path_positions(path, times[mask]) - positions[mask], axis=1)
