@@ -142,3 +142,40 @@ def test_climb_slower_than_planned_waits_or_catches_up() -> None:
         climb = nodes[1].position[2] - nodes[0].position[2]
         assert nodes[1].time == pytest.approx(nodes[0].time + climb / profile.takeoff_speed)
         assert nodes[1].depart >= nodes[1].time
+
+
+def _with_d1_keys(keys: list[S.Key], **kw: object) -> tuple[object, object, object]:
+    import dataclasses
+
+    m, p, t, _v = S.build(**kw)  # type: ignore[arg-type]
+    d1 = S._named(S._eased(keys, S.HORIZON), "d1")
+    traj = dataclasses.replace(t, drones=(d1, *t.drones[1:]))
+    return m, p, traj
+
+
+def test_hold_hovers_midway_through_the_drift() -> None:
+    keys = list(S.KEYS["d1"])
+    keys[4] = (17.0, (5.2, 0.1, S.HOLD_Z))  # drifts 0.22 m inside t1's box during the hold
+    m, p, t = _with_d1_keys(keys)
+    fleet = sample_fleet(m, t)  # type: ignore[arg-type]
+    builds, diags = build_sorties(m, p, fleet)  # type: ignore[arg-type]
+    assert diags == []
+    hold = next(n for n in builds[("d1", 0)].mission.flown.nodes if n.target == "t1")
+    assert hold.position == pytest.approx((5.1, 0.05, S.HOLD_Z), abs=0.02)
+    assert builds[("d1", 0)].max_deviation <= 0.25 + 0.02
+
+
+def test_late_take_off_catches_up_at_the_first_reachable_waypoint() -> None:
+    from missionc.ir.mission import Firmware
+
+    keys = list(S.KEYS["d1"])
+    keys[1:3] = [(5.0, (5.5, -7.5, S.HOLD_Z))]  # 10.7 m up in 3 s; PX4 takes off at 1.5 m/s
+    m, p, t = _with_d1_keys(keys, firmware=Firmware.PX4)
+    builds, diags = build_sorties(m, p, sample_fleet(m, t))  # type: ignore[arg-type]
+    assert diags == []
+    nodes = builds[("d1", 0)].mission.flown.nodes
+    t_top = 2.0 + (nodes[1].position[2] - nodes[0].position[2]) / 1.5
+    assert nodes[1].time == pytest.approx(t_top) and nodes[1].hold == 0.0
+    speeds = builds[("d1", 0)].mission.flown.leg_speeds()
+    assert max(speeds) <= 0.95 * float(np.linalg.norm((3.0, 3.0, 2.0))) + 1e-9
+    assert nodes[2].time > t_top
