@@ -39,14 +39,14 @@ GROWTH_SPANS = (1, 2, 4)
 def growth_yaml(spans: int) -> str:
     """A straight line of `spans` spans of 300 m (towers 40 m, one shield wire, sag 3 m,
     diverters every 10 m kept 10 m from the towers: 28 per span), one station 40 m to the side
-    of every second span with two drones of capacity 5; horizon 6 min per span."""
+    of every span with two drones of capacity 5; horizon 10 min."""
     towers = "\n".join(
         f"    - {{name: tw{k:02d}, position: [{300 * k}, 0], height: 40, footprint: [4, 4]}}"
         for k in range(spans + 1)
     )
     stations, drones = [], []
-    for k in range(max(1, (spans + 1) // 2)):
-        x = 150 + 600 * k
+    for k in range(spans):
+        x = 150 + 300 * k
         stations.append(f"  - {{name: rs{k + 1}, min: [{x - 6}, -46, 0], max: [{x + 6}, -34, 2]}}")
         for j in range(2):
             drones.append(
@@ -69,7 +69,7 @@ stations:
 {chr(10).join(stations)}
 drones:
 {chr(10).join(drones)}
-timing: {{horizon: {6 * spans} min, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}}
+timing: {{horizon: 10 min, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}}
 safety: {{separation: 5 m, epsilon: 0.1 m}}
 objective: {{kind: makespan, energy_weight: 0.01}}
 """
