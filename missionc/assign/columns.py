@@ -70,6 +70,7 @@ class Layout:
     """Flow right-hand sides (drones × nodes); by default [node = start] − [node = home]."""
     connect: bool = True
     """Add connectivity cuts (each drone's sorties chain from its start station)."""
+    cache: dict[object, NDArray[np.int64] | NDArray[np.bool_]] = field(default_factory=dict)
     cuts: list[tuple[int, int, float]] = field(default_factory=list)
     """Rounded capacity cuts: (first rank, last rank, k): at least k trips touch the targets
     ranked first … last (k = ceil(size / capacity), the paper's h(S))."""
@@ -107,9 +108,15 @@ class Layout:
         return self.r_cuts + len(self.cuts)
 
     def touches(self, a: int, b: int) -> NDArray[np.bool_]:
-        """(m,) True for the trips with a target ranked in [a, b]."""
-        rk = np.where(self.pool.targets >= 0, self.geo.rank[self.pool.targets], -1)
-        return np.asarray(((rk >= a) & (rk <= b)).any(axis=1), dtype=bool)
+        """(m,) True for the trips with a target ranked in [a, b] (cached)."""
+        key = (a, b)
+        if key not in self.cache:
+            if "rank" not in self.cache:
+                tg = self.pool.targets
+                self.cache["rank"] = np.where(tg >= 0, self.geo.rank[np.maximum(tg, 0)], -1)
+            rk = self.cache["rank"]
+            self.cache[key] = np.asarray(((rk >= a) & (rk <= b)).any(axis=1), dtype=bool)
+        return np.asarray(self.cache[key], dtype=bool)
 
     def row_bounds(self) -> tuple[FloatArray, FloatArray]:
         lo = np.full(self.n_rows, -np.inf)
@@ -224,6 +231,6 @@ class Layout:
         if self.balance is not None:
             rc += p.dist * y[self.r_len + d]
         for k, (a, b, _) in enumerate(self.cuts):
-            if y[self.r_cuts + k] != 0.0:
+            if abs(y[self.r_cuts + k]) > 1e-12:
                 rc -= np.where(self.touches(a, b), y[self.r_cuts + k], 0.0)
         return np.where(self.usable[d], rc, np.inf)

@@ -134,16 +134,20 @@ class LegTable:
         return periods(secs, period)
 
 
-def leg_table(src: FloatArray, dst: FloatArray, obs: Obstacles) -> LegTable:
-    """Lengths of all legs src × dst around the obstacles (chunked slab tests)."""
+def leg_table(
+    src: FloatArray, dst: FloatArray, obs: Obstacles, needed: NDArray[np.bool_] | None = None
+) -> LegTable:
+    """Lengths of all legs src × dst around the obstacles (chunked slab tests). Only the
+    legs where `needed` (m, n) is True are checked against the obstacles; the others keep
+    their straight length (for legs no candidate trip flies)."""
     m, n = src.shape[0], dst.shape[0]
     length = np.linalg.norm(dst[None, :, :] - src[:, None, :], axis=2)
     detours: dict[tuple[int, int], FloatArray] = {}
     if obs.lo.shape[0] and m and n:
         in_src = np.all((obs.lo[None] <= src[:, None]) & (src[:, None] <= obs.hi[None]), axis=2)
         in_dst = np.all((obs.lo[None] <= dst[:, None]) & (dst[:, None] <= obs.hi[None]), axis=2)
-        grid_i, grid_j = np.meshgrid(np.arange(m), np.arange(n), indexing="ij")
-        ii, jj = grid_i.ravel(), grid_j.ravel()
+        mask = np.ones((m, n), dtype=bool) if needed is None else needed
+        ii, jj = np.nonzero(mask)
         chunk = max(1, 400_000 // max(1, obs.lo.shape[0]))
         for k in range(0, ii.size, chunk):
             a, b = ii[k : k + chunk], jj[k : k + chunk]

@@ -177,6 +177,12 @@ def column_generation(
                 continue
             converged = True
             break
+    if rounds:
+        xs = np.array(h.getSolution().col_value, dtype=np.float64)
+        idx = np.array(hcol, dtype=np.int64)
+        layout.cache["support"] = np.array(
+            [k for k, v in enumerate(xs[idx]) if v > 1e-6], dtype=np.int64
+        )
     return pairs, value, y, converged, rounds
 
 
@@ -384,8 +390,19 @@ def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
 
     if converged and (not np.isfinite(lp_value) or lp_value >= ART_COST * 0.5):
         return result([], np.inf, np.inf, "infeasible", len(pairs))
+    # a quick plan from the columns the LP uses, then the MIP over every generated column
+    support = layout.cache.get("support")
+    first: tuple[str, list[tuple[int, int]], float, float] = ("no_solution", [], np.inf, 0.0)
+    if support is not None and 0 < len(support) < len(pairs):
+        now = time.monotonic()
+        quick = min(deadline, now + max(2.0, 0.25 * (deadline - now)))
+        first = solve_mip(layout, build_mip(layout, [pairs[k] for k in support]), quick, gap)
     mip = build_mip(layout, pairs)
     status, chosen, obj, _bound = solve_mip(layout, mip, deadline, gap)
+    if first[1] and (not chosen or first[2] < obj - 1e-9):
+        status, chosen, obj = "gap_limit" if status == "optimal" else status, first[1], first[2]
+        if status in ("infeasible", "no_solution", "error"):
+            status = "time_limit"
     n_cols = len(pairs)
     if not converged:
         # no valid bound over the pool (pricing did not finish): the trivial bound 0

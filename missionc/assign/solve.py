@@ -115,7 +115,7 @@ def _over_horizon(
         notes.append("not proven impossible: the solver found no plan within its limits")
     msg = f"no assignment fits the horizon of {mission.timing.horizon:g} s"
     span = mission.span
-    if res.chosen:
+    if _ok(res):
         plans = drone_plans(mission, relaxed, pool, res.chosen)
         worst = max(plans, key=lambda p: (p.finish, p.drone))
         over = worst.finish - mission.timing.horizon
@@ -168,9 +168,14 @@ class Outcome:
     method: str
     n_columns: int
 
+    @property
+    def found(self) -> bool:
+        """True when this outcome holds a plan (failures carry an infinite objective)."""
+        return bool(np.isfinite(self.objective)) and self.status in _STATUS
+
 
 def _ok(res: MasterResult) -> bool:
-    return bool(res.chosen) and res.status in _STATUS
+    return bool(np.isfinite(res.objective)) and res.status in _STATUS
 
 
 def _joint(
@@ -223,12 +228,14 @@ def _two_stage(
 ) -> Outcome:
     """Select trips for the fleet, then give them to drones (see `twostage`)."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
-    sel = solve_master(selection_layout(mission, geo, pool, reserves=reserves), _left(until), gap)
+    sel_layout = selection_layout(mission, geo, pool, reserves=reserves)
+    sel = solve_master(sel_layout, 0.5 * _left(until), gap)
     if not _ok(sel):
         return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
     trips = tuple(r for r in sel.chosen[0] if pool.size[r] > 0)
     sub, keep = subpool(pool, trips)
-    res = solve_master(layout(mission, geo, sub, reserves=reserves), _left(until), gap)
+    share = 0.7 if makespan else 1.0
+    res = solve_master(layout(mission, geo, sub, reserves=reserves), share * _left(until), gap)
     if not _ok(res):
         return Outcome((), np.inf, sel.bound, "no_solution", "two-stage", sel.n_columns)
     n_cols = sel.n_columns + res.n_columns
@@ -254,10 +261,10 @@ def _two_stage(
 def _better(a: Outcome, b: Outcome, gap: float) -> Outcome:
     """The better plan of two solves of the same problem, with the best of their bounds."""
     bound = max(
-        a.bound if a.chosen or a.status == "infeasible" else 0.0, b.bound if b.chosen else 0.0
+        a.bound if a.found or a.status == "infeasible" else 0.0, b.bound if b.found else 0.0
     )
-    best = b if b.chosen and (not a.chosen or b.objective < a.objective - 1e-9) else a
-    if not best.chosen:
+    best = b if b.found and (not a.found or b.objective < a.objective - 1e-9) else a
+    if not best.found:
         return best
     bound = min(bound, best.objective)
     status = _status(best.objective, bound, gap, a.status, b.status)
@@ -309,12 +316,12 @@ def solve(
             joint_ok = len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT
             if out.status != "optimal" and out.status != "infeasible" and joint_ok:
                 out = _better(out, _joint(mission, geo, pool, reserves, until, g), g)
-        if out.chosen:
+        if out.found:
             break
-    if not out.chosen and out.status in ("infeasible", "no_solution"):
+    if not out.found and out.status in ("infeasible", "no_solution"):
         out = _over_horizon(mission, geo, pool, tl, g, sink, proven=out.status == "infeasible")
         sink.check()
-    if not out.chosen or out.status not in _STATUS:
+    if not out.found or out.status not in _STATUS:
         sink.error(
             "MC303",
             f"the assignment solver failed (status {out.status}) within {tl:g} s",

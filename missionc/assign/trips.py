@@ -100,7 +100,11 @@ def geometry(mission: Mission) -> Geometry:
     targets = np.array([t.box.center for t in mission.targets], dtype=np.float64).reshape(-1, 3)
     pads = np.array([d.pad for d in mission.drones], dtype=np.float64).reshape(-1, 3)
     st_tab = leg_table(stations, targets, obs)
-    tt_tab = leg_table(targets, targets, obs)
+    rank = _rank(mission, targets)
+    cap = max((d.capacity for d in mission.drones), default=1)
+    w = _window(len(mission.targets), min(cap, len(mission.targets))) if len(targets) else 0
+    near = np.abs(rank[:, None] - rank[None, :]) < max(w, 1)
+    tt_tab = leg_table(targets, targets, obs, near)
     tn_tab = leg_table(targets, nodes, obs)
     sn_tab = leg_table(stations, nodes, obs)
     pt_tab = leg_table(pads, targets, obs)
@@ -128,7 +132,7 @@ def geometry(mission: Mission) -> Geometry:
         node_names=tuple(names),
         n_stations=len(mission.stations),
         target_names=tuple(t.name for t in mission.targets),
-        rank=_rank(mission, targets),
+        rank=rank,
         st=st_tab.length,
         tt=tt_tab.length,
         tn=tn_tab.length,
