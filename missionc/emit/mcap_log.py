@@ -12,7 +12,7 @@ bytes of `trajectory.mcap`, JSON messages with JSON Schemas:
 - `/events` (foxglove.Log): take-off, install, refill, landing, and each clause's worst point.
 
 Log times are nanoseconds of the mission clock (t = 0 at the epoch). Same input, same bytes:
-no compression, fixed library string, canonical JSON, messages sorted by (time, topic), no
+LZ4 compression, fixed library string, canonical JSON, messages sorted by (time, topic), no
 attachment index.
 """
 
@@ -336,7 +336,7 @@ def write_mcap(
     buf = io.BytesIO()
     writer = Writer(
         buf,
-        compression=CompressionType.NONE,
+        compression=CompressionType.LZ4,
         index_types=IndexType.CHUNK | IndexType.MESSAGE | IndexType.METADATA,
     )
     writer.start(profile="", library=LIBRARY)
