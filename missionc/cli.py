@@ -11,6 +11,7 @@ import sys
 import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import Any, TypeVar
 
 import click
 
@@ -27,6 +28,8 @@ from missionc.diagnostics import (
 from missionc.ir.mission import Formulation
 from missionc.pipeline import BuildOptions
 
+F = TypeVar("F", bound=Callable[..., Any])
+
 FORMAT = click.option(
     "--format",
     "fmt",
@@ -35,6 +38,22 @@ FORMAT = click.option(
     show_default=True,
     help="How diagnostics are printed.",
 )
+
+
+def assign_options(fn: F) -> F:
+    """--time-limit and --gap: the assignment MILP's stopping rules."""
+    fn = click.option(
+        "--gap",
+        type=click.FloatRange(min=0),
+        default=None,
+        help="Assignment MILP relative gap (overrides the mission file).",
+    )(fn)
+    return click.option(
+        "--time-limit",
+        type=click.FloatRange(min=0, min_open=True),
+        default=None,
+        help="Assignment MILP time limit in seconds (overrides the mission file).",
+    )(fn)
 
 
 def _print_diagnostics(diags: Sequence[Diagnostic], fmt: str) -> None:
@@ -164,18 +183,7 @@ def _build_one(args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool])
     metavar="LIST",
     help="Also write intermediate forms into DIR/<name>/ir/: mission, stl, plan, trajectory.",
 )
-@click.option(
-    "--time-limit",
-    type=click.FloatRange(min=0, min_open=True),
-    default=None,
-    help="Assignment MILP time limit in seconds (overrides the mission file).",
-)
-@click.option(
-    "--gap",
-    type=click.FloatRange(min=0),
-    default=None,
-    help="Assignment MILP relative gap (overrides the mission file).",
-)
+@assign_options
 @click.option(
     "--formulation",
     type=click.Choice([f.value for f in Formulation]),
@@ -249,18 +257,7 @@ def build(
 
 @main.command()
 @click.argument("file", type=click.Path(dir_okay=False))
-@click.option(
-    "--time-limit",
-    type=click.FloatRange(min=0, min_open=True),
-    default=None,
-    help="Assignment MILP time limit in seconds (overrides the mission file).",
-)
-@click.option(
-    "--gap",
-    type=click.FloatRange(min=0),
-    default=None,
-    help="Assignment MILP relative gap (overrides the mission file).",
-)
+@assign_options
 @FORMAT
 def plan(file: str, time_limit: float | None, gap: float | None, fmt: str) -> None:
     """Run the assignment stage only and print the Plan IR as canonical JSON."""
