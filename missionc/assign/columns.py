@@ -68,6 +68,8 @@ class Layout:
     usable: NDArray[np.bool_]
     supply: FloatArray | None = None
     """Flow right-hand sides (drones × nodes); by default [node = start] − [node = home]."""
+    time_cost: bool = False
+    """Trip cost = its time plus a refill (the fleet's total work), for makespan bounds."""
     connect: bool = True
     """Add connectivity cuts (each drone's sorties chain from its start station)."""
     cache: dict[object, NDArray[np.int64] | NDArray[np.bool_]] = field(default_factory=dict)
@@ -141,7 +143,10 @@ class Layout:
         return lo, hi
 
     def cost(self, r: IntArray) -> FloatArray:
-        """Costs of trips r: their distance, or 0 when minimising the makespan M."""
+        """Costs of trips r: their distance, 0 when minimising the makespan M, or their time
+        plus a refill (periods, first drone's times) when `time_cost`."""
+        if self.time_cost:
+            return np.asarray(self.pool.time[0, r] + self.geo.refill, dtype=np.float64)
         w = 0.0 if self.makespan else 1.0
         return np.asarray(w * self.pool.dist[r], dtype=np.float64)
 

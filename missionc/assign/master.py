@@ -36,8 +36,8 @@ FloatArray = NDArray[np.float64]
 
 MAX_NEW_PER_DRONE = 400
 MAX_CG_ROUNDS = 400
-MAX_FIXED_COLUMNS = 60_000
-MAX_CUT_ROUNDS = 30
+MAX_FIXED_COLUMNS = 6_000
+MAX_CUT_ROUNDS = 60
 MAX_CUTS_PER_ROUND = 20
 SEED = 0
 
@@ -210,7 +210,7 @@ def _separate(
     cum = np.cumsum(ind, axis=1)
     have = {(a, b) for a, b, _ in layout.cuts}
     found: list[tuple[float, int, int, float]] = []
-    for length in range(cap + 1, min(n, 6 * cap) + 1):
+    for length in range(cap + 1, min(n, 20 * cap) + 1):
         rhs = float(-(-length // cap))
         a = np.arange(0, n - length + 1)
         touch = (cum[:, a + length] - cum[:, a]) > 0.5
@@ -416,23 +416,31 @@ def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
         return result(chosen, obj, min(lp_value, obj), status, n_cols)
     # reduced-cost fixing: only pairs with rc <= UB − LB can be in a better plan
     slack = obj - lp_value if chosen else np.inf
-    keep: set[tuple[int, int]] = set(pairs)
+    cand: list[tuple[float, int, int]] = []
     for d in range(layout.n_drones):
         rc = layout.reduced_costs(d, y)
-        ok = (
-            np.nonzero(rc <= slack + 1e-6)[0]
-            if np.isfinite(slack)
-            else np.nonzero(np.isfinite(rc))[0]
-        )
-        keep.update((int(r), d) for r in ok)
-    if len(keep) > MAX_FIXED_COLUMNS or time.monotonic() >= deadline:
+        lim = slack + 1e-6 if np.isfinite(slack) else np.inf
+        ok = np.nonzero(np.isfinite(rc) & (rc <= lim))[0]
+        cand += [(float(rc[r]), d, int(r)) for r in ok]
+    complete = len(cand) <= MAX_FIXED_COLUMNS
+    if time.monotonic() >= deadline:
         if not chosen:
             return result([], np.inf, lp_value, "no_solution", n_cols)
         st = "gap_limit" if status == "optimal" else status
         return result(chosen, obj, min(lp_value, obj), st, n_cols)
+    # too many: the pairs of least reduced cost (a better plan, but no proof)
+    cand.sort()
+    keep = set(pairs) | {(r, d) for _, d, r in cand[:MAX_FIXED_COLUMNS]}
     mip2 = build_mip(layout, sorted(keep, key=lambda t: (t[1], t[0])))
     st2, ch2, obj2, b2 = solve_mip(layout, mip2, deadline, gap)
     n_cols = len(mip2.pairs)
+    if not complete:
+        if ch2 and (not chosen or obj2 < obj - 1e-9):
+            chosen, obj = ch2, obj2
+        if not chosen:
+            return result([], np.inf, lp_value, "no_solution", n_cols)
+        st = "time_limit" if "time_limit" in (st2, status) else "gap_limit"
+        return result(chosen, obj, min(lp_value, obj), st, n_cols)
     if st2 == "infeasible":
         return result([], np.inf, np.inf, "infeasible", n_cols)
     if ch2 and (not chosen or obj2 <= obj + 1e-9):

@@ -204,13 +204,12 @@ def _joint(
 def _makespan_bound(
     mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float
 ) -> float:
-    """A lower bound on the makespan (periods): the converged LP of the per-drone model,
-    else the longest single-target sortie."""
-    lay = layout(mission, geo, pool, reserves=reserves, makespan=True)
-    _, value, _, converged, _ = column_generation(lay, until=until)
-    n = len(mission.targets)
+    """A lower bound on the makespan (periods), the largest of: the longest single-target
+    sortie; the fleet's least total work (LP over the aggregated selection with trip time
+    plus refill as cost) shared by its drones; the converged LP of the per-drone model
+    (when the pool is small enough)."""
     single = 0
-    for j in range(n):
+    for j in range(len(mission.targets)):
         single = max(
             single,
             min(
@@ -220,7 +219,19 @@ def _makespan_bound(
                 for e in range(len(geo.node_names))
             ),
         )
-    return max(float(np.ceil(value - 1e-6)) if converged else 0.0, float(single))
+    best = float(single)
+    agg = selection_layout(mission, geo, pool, reserves=reserves)
+    agg = dataclasses.replace(agg, time_cost=True, cuts=[], cache={})
+    _, work, _, converged, _ = column_generation(agg, until=until)
+    fleet = sum(1 for d in mission.drones if d.role is DroneRole.ACTIVE or reserves)
+    if converged and np.isfinite(work) and fleet:
+        best = max(best, float(np.ceil((work - geo.refill * fleet) / fleet - 1e-6)))
+    if len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT and time.monotonic() < until:
+        lay = layout(mission, geo, pool, reserves=reserves, makespan=True)
+        _, value, _, converged, _ = column_generation(lay, until=until)
+        if converged:
+            best = max(best, float(np.ceil(value - 1e-6)))
+    return best
 
 
 def _two_stage(
@@ -229,7 +240,7 @@ def _two_stage(
     """Select trips for the fleet, then give them to drones (see `twostage`)."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
     sel_layout = selection_layout(mission, geo, pool, reserves=reserves)
-    sel = solve_master(sel_layout, 0.5 * _left(until), gap)
+    sel = solve_master(sel_layout, (0.5 if makespan else 0.8) * _left(until), gap)
     if not _ok(sel):
         return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
     trips = tuple(r for r in sel.chosen[0] if pool.size[r] > 0)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from assign_check import check_plan
 
-from missionc.assign import assign, plan_to_json
+from missionc.assign import assign, milp_lp, plan_to_json
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import Box, DroneRole, Objective, ObjectiveKind
 from missionc.ir.plan import SolveStatus
@@ -99,3 +99,14 @@ def test_mc302_points_at_the_unreachable_target() -> None:
         assign(bad)
     codes = [(d.code, d.span) for d in err.value.diagnostics]
     assert codes == [("MC302", far.span)]
+
+
+def test_plan_json_is_canonical_and_milp_text_is_lp() -> None:
+    m = load_mission(FIXTURES / "paper_mockup.yaml")
+    doc = plan_to_json(assign(m))
+    assert list(doc) == sorted(doc)
+    assert doc["status"] == "optimal" and doc["objective_kind"] == "makespan"
+    visits = [v for d in doc["drones"] for s in d["sorties"] for v in s["visits"]]
+    assert sorted(v["target"] for v in visits) == sorted(t.name for t in m.targets)
+    text = milp_lp(m)
+    assert text.splitlines()[2] == "min " and "\nbinary\n" in text and text.endswith("end\n")
