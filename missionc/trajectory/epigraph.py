@@ -252,8 +252,12 @@ def solve_group(
         k_pin = max(win.pinned_until, 0)
         kp = np.arange(k_pin + 1)[:, None]
         pc, vc = lay.pcol(g, kp, np.arange(3)[None, :]), lay.vcol(g, kp, np.arange(3)[None, :])
-        lbx[pc] = ubx[pc] = x0[pc] = np.asarray(win.pad)[None, :]
-        lbx[vc] = ubx[vc] = x0[vc] = 0.0
+        if win.prefix is None:
+            lbx[pc] = ubx[pc] = x0[pc] = np.asarray(win.pad)[None, :]
+            lbx[vc] = ubx[vc] = x0[vc] = 0.0
+        else:
+            lbx[pc] = ubx[pc] = x0[pc] = np.asarray(win.prefix[0])[: k_pin + 1]
+            lbx[vc] = ubx[vc] = x0[vc] = np.asarray(win.prefix[1])[: k_pin + 1]
         ks = np.repeat(np.arange(k_pin + 1, n + 1), 3)
         js = np.tile(np.arange(3), n - k_pin)
         m = ks.size

@@ -50,6 +50,10 @@ class DroneWindows:
     windows: tuple[BoxWindow, ...]
     legs: tuple[Leg, ...]
     """In time order; between two legs (and after the last) the drone holds the end point."""
+    prefix: tuple[tuple[Vec3, ...], tuple[Vec3, ...]] | None = None
+    """Optional pinned prefix (positions, velocities of waypoints 0..pinned_until): when set,
+    those waypoints are fixed to it instead of the pad (a replan keeps the past; `pad` is
+    then the prefix's last position)."""
 
     @property
     def idle(self) -> bool:
