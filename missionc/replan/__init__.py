@@ -1,0 +1,26 @@
+"""Event-based replanning: a drone fails, a diverter fails to install → a new verified build.
+
+`parse_event(text, mission) -> Event` (command-line syntax); `replan(mission, plan,
+trajectory, event) -> ReplanResult`; `replan_artefacts(result, ...) -> dict[str, bytes]`
+(for BUILD_DIR/replan/<event>/); `contingencies(mission, plan, trajectory) ->
+ContingencyTable` (every drone lost at every sortie boundary, assignment only).
+"""
+
+from __future__ import annotations
+
+from missionc.replan.artefacts import replan_artefacts
+from missionc.replan.contingency import ContingencyRow, ContingencyTable, contingencies
+from missionc.replan.core import ReplanDiff, ReplanResult, replan
+from missionc.replan.events import event_name, parse_event
+
+__all__ = [
+    "ContingencyRow",
+    "ContingencyTable",
+    "ReplanDiff",
+    "ReplanResult",
+    "contingencies",
+    "event_name",
+    "parse_event",
+    "replan",
+    "replan_artefacts",
+]

@@ -1,0 +1,275 @@
+"""Apply an event to a built plan: what stays, what is cut, which targets are left over.
+
+Input: Mission, Plan, Trajectory and an Event. Output: an `Applied`: the mission as it is
+after the event (a failed drone's home becomes the station it ends in; LAND_HERE adds a
+landing site under the drone as a station of its own), the plan of every drone cut at the
+event (a failed drone keeps what it flew; its flight in progress ends at its sortie's end
+station with no more installs, or straight down for LAND_HERE), the targets to reassign and
+the candidate drones with the time and station they are ready.
+Errors: MC602 (the event is after the drone finished, or concerns a drone with no plan),
+MC604 (an unknown name), MC605 (an event kind replanning does not handle).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from missionc.assign.legs import axis_time, detour
+from missionc.diagnostics import DiagnosticSink
+from missionc.ir.mission import Box, Event, EventKind, FailureMode, Mission, Station, Vec3
+from missionc.ir.plan import DronePlan, Plan, Sortie
+from missionc.ir.trajectory import Trajectory
+from missionc.replan.reassign import Candidate
+from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
+from missionc.trajectory.guess import obstacle_set
+from missionc.trajectory.windows import landing_spot
+
+LANDING_SITE_HALF = 0.5
+"""Half width (m) of the landing site box of a LAND_HERE failure."""
+
+
+@dataclass(frozen=True, slots=True)
+class Applied:
+    """The event applied (see the module docstring). `kept` is per drone the sorties kept
+    (cut at the event); `t_pin` the waypoint time up to which every trajectory is kept."""
+
+    event: Event
+    time: float
+    mission: Mission
+    kept: tuple[DronePlan, ...]
+    targets: tuple[str, ...]
+    origin: tuple[tuple[str, str], ...]
+    """(target, drone that had it) for each target to reassign."""
+    candidates: tuple[Candidate, ...]
+    failed: str | None
+    states: tuple[DroneState, ...]
+    cancelled: tuple[tuple[str, int], ...]
+    retimed: tuple[tuple[str, int, float, float], ...]
+
+    @property
+    def t_pin(self) -> float:
+        return math.floor(self.time / self.mission.timing.period + 1e-9) * (
+            self.mission.timing.period
+        )
+
+
+def _leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
+    d = mission.drone(drone)
+    pts = detour(np.asarray(a), np.asarray(b), obstacle_set(mission))
+    pieces = np.diff(np.stack(pts), axis=0)
+    secs = axis_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max))
+    return float(np.sum(secs))
+
+
+def _final(s: Sortie) -> Sortie:
+    """A sortie that is now its drone's last (no refill after it)."""
+    return dataclasses.replace(s, refill_end=s.land)
+
+
+def _site(mission: Mission, drone: str, p: Vec3) -> Station:
+    """A landing site (a station of its own) on the ground under `p`, inside the workspace."""
+    ws, h = mission.workspace, LANDING_SITE_HALF
+    x = min(max(p[0], ws.lo[0] + h), ws.hi[0] - h)
+    y = min(max(p[1], ws.lo[1] + h), ws.hi[1] - h)
+    z0 = ws.lo[2]
+    box = Box((x - h, y - h, z0), (x + h, y + h, z0 + 2 * h))
+    return Station(f"{drone}_landed", box, mission.drone(drone).span)
+
+
+def _cut_failed(
+    mission: Mission, plan: Plan, traj: Trajectory, e: Event, st: DroneState
+) -> tuple[Mission, DronePlan, list[tuple[str, int]], list[tuple[str, int, float, float]]]:
+    t = e.time
+    timing = mission.timing
+    dp = plan.drone_plan(st.drone)
+    kept: list[Sortie] = [s for s in dp.sorties if s.land <= t]
+    cancelled = [(st.drone, s.index) for s in dp.sorties if s.takeoff >= t]
+    retimed: list[tuple[str, int, float, float]] = []
+    flying = next((s for s in dp.sorties if s.takeoff < t < s.land), None)
+    new_mission = mission
+    if flying is not None:
+        done = tuple(v for v in flying.visits if v.end <= t)
+        t_pin = math.floor(t / timing.period + 1e-9) * timing.period
+        here = position_at(traj.drone(st.drone), timing.period, timing.sample_period, t_pin)
+        if e.mode is FailureMode.LAND_HERE:
+            site = _site(mission, st.drone, here)
+            new_mission = dataclasses.replace(mission, stations=(*mission.stations, site))
+            end, spot = site.name, site.box.center
+        else:
+            end = flying.end_station
+            spot = landing_spot(mission, mission.drone(st.drone), end)
+        if e.mode is FailureMode.LAND_AT_STATION and len(done) == len(flying.visits):
+            land = flying.land  # already on its way home: nothing changes in this sortie
+        else:
+            secs = _leg_seconds(mission, st.drone, here, spot)
+            land = ceil_period(t_pin + secs, timing.period) + 2 * timing.period
+            land = max(land, ceil_period(t, timing.period))
+        cut = dataclasses.replace(flying, end_station=end, visits=done, land=land, refill_end=land)
+        if land != flying.land or len(done) != len(flying.visits) or end != flying.end_station:
+            retimed.append((st.drone, flying.index, flying.land, land))
+        kept.append(cut)
+    if kept:
+        kept[-1] = _final(kept[-1])
+    final = kept[-1].end_station if kept else mission.drone(st.drone).start
+    drones = tuple(
+        dataclasses.replace(d, home=final) if d.name == st.drone else d for d in new_mission.drones
+    )
+    new_mission = dataclasses.replace(new_mission, drones=drones)
+    return (
+        new_mission,
+        DronePlan(st.drone, dp.start_station, final, tuple(kept)),
+        cancelled,
+        retimed,
+    )
+
+
+def _candidates(
+    mission: Mission,
+    plan: Plan,
+    traj: Trajectory,
+    states: dict[str, DroneState],
+    exclude: str | None,
+    t: float,
+    reserve_delay: float,
+) -> tuple[Candidate, ...]:
+    """Drones that can fly more sorties: after their last landing (at a station), or, for a
+    drone with no sortie, at t + `reserve_delay` from its pad."""
+    timing = mission.timing
+    stations = {s.name for s in mission.stations}
+    out = []
+    for d in mission.drones:
+        if d.name == exclude:
+            continue
+        sorties = (
+            plan.drone_plan(d.name).sorties if d.name in {p.drone for p in plan.drones} else ()
+        )
+        if sorties:
+            last = sorties[-1]
+            if last.end_station not in stations:
+                continue
+            ready = states[d.name].free_at
+            pad = position_at(traj.drone(d.name), timing.period, timing.sample_period, last.land)
+            box = mission.station(last.end_station).box
+            pad = (
+                float(np.clip(pad[0], box.lo[0], box.hi[0])),
+                float(np.clip(pad[1], box.lo[1], box.hi[1])),
+                float(np.clip(pad[2], box.lo[2], box.hi[2])),
+            )
+            out.append(Candidate(d.name, last.end_station, pad, ready))
+        else:
+            ready = ceil_period(t + reserve_delay, timing.period)
+            out.append(Candidate(d.name, d.start, d.pad, ready))
+    return tuple(out)
+
+
+def apply_event(
+    mission: Mission,
+    plan: Plan,
+    trajectory: Trajectory,
+    event: Event,
+    *,
+    reserve_delay: float | None = None,
+) -> Applied:
+    """The event applied to the plan (see the module docstring). `reserve_delay` (s, default
+    T_rs) is how long a drone waiting on the ground takes to launch after the event."""
+    sink = DiagnosticSink()
+    delay = mission.timing.t_refill if reserve_delay is None else reserve_delay
+    names = {d.name for d in mission.drones}
+    span = event.span
+    if event.kind is EventKind.DRONE_FAILURE:
+        if event.drone not in names:
+            sink.error(
+                "MC604", f"event `{event.name}`: the mission has no drone `{event.drone}`", span
+            )
+            sink.check()
+        assert event.drone is not None
+        t = event.time
+        states = fleet_state(mission, plan, trajectory, t)
+        st = states[event.drone]
+        sorties = (
+            plan.drone_plan(event.drone).sorties
+            if event.drone in {p.drone for p in plan.drones}
+            else ()
+        )
+        if not sorties or t >= sorties[-1].land or not 0 <= t <= mission.timing.horizon:
+            why = (
+                "has no sortie in the plan"
+                if not sorties
+                else f"has finished its plan at {sorties[-1].land:g} s"
+                if t >= sorties[-1].land
+                else "is outside the horizon"
+            )
+            sink.error(
+                "MC602",
+                f"event `{event.name}`: drone `{event.drone}` fails at {t:g} s but {why}; "
+                "nothing to replan",
+                span,
+                hint="give a time before the drone's last landing",
+            )
+            sink.check()
+        new_mission, cut, cancelled, retimed = _cut_failed(mission, plan, trajectory, event, st)
+        dp = plan.drone_plan(event.drone)
+        done = {v.target for s in cut.sorties for v in s.visits}
+        left = tuple(v.target for s in dp.sorties for v in s.visits if v.target not in done)
+        kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
+        cands = _candidates(mission, plan, trajectory, states, event.drone, t, delay)
+        return Applied(
+            event,
+            t,
+            new_mission,
+            kept,
+            left,
+            tuple((q, event.drone) for q in left),
+            cands,
+            event.drone,
+            tuple(states[d.name] for d in mission.drones),
+            tuple(cancelled),
+            tuple(retimed),
+        )
+    if event.kind is EventKind.INSTALL_FAILURE:
+        hit = [(d, i, v) for d, i, v in plan.visits() if v.target == event.target]
+        if not hit:
+            sink.error("MC604", f"event `{event.name}`: no visit of target `{event.target}`", span)
+            sink.check()
+        drone, index, visit = hit[0]
+        t = visit.end if event.time < visit.end else event.time
+        states = fleet_state(mission, plan, trajectory, t)
+        kept_plans = []
+        for p in plan.drones:
+            ss = tuple(
+                dataclasses.replace(
+                    s, visits=tuple(v for v in s.visits if v.target != event.target)
+                )
+                if p.drone == drone and s.index == index
+                else s
+                for s in p.sorties
+            )
+            kept_plans.append(dataclasses.replace(p, sorties=ss))
+        cut_plan = dataclasses.replace(plan, drones=tuple(kept_plans))
+        cands = _candidates(mission, cut_plan, trajectory, states, None, t, delay)
+        assert event.target is not None
+        return Applied(
+            event,
+            t,
+            mission,
+            tuple(kept_plans),
+            (event.target,),
+            ((event.target, drone),),
+            cands,
+            None,
+            tuple(states[d.name] for d in mission.drones),
+            (),
+            (),
+        )
+    sink.error(
+        "MC605",
+        f"event `{event.name}`: replanning does not handle `{event.kind.value}` events yet",
+        span,
+        hint="drone_failure and install_failure events are replanned",
+    )
+    sink.check()
+    raise AssertionError("unreachable")

@@ -1,0 +1,80 @@
+"""The artefacts of a replanned build (for BUILD_DIR/replan/<event>/) and its record.
+
+Input: a ReplanResult. Output: {relative path: bytes}: everything `emit_artefacts` writes for
+the replanned mission, plan, trajectory and verdict (so the MCAP log shows the original plan
+up to the event, whose trajectory prefix is the original one, and the new plan after it),
+plus `replan.json`: the event, the fleet state at the event, what changed, which MAVLink
+files are new (sorties that take off at or after the event: the ones to upload) and the new
+verdict. Deterministic: no timings in it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from missionc.emit import emit_artefacts
+from missionc.emit.canonical import canonical_json
+from missionc.emit.manifest import sortie_paths
+from missionc.ir.mission import Event
+from missionc.replan.core import ReplanResult
+
+
+def event_json(e: Event) -> dict[str, Any]:
+    return {
+        "name": e.name,
+        "kind": e.kind.value,
+        "time_s": e.time,
+        "drone": e.drone,
+        "target": e.target,
+        "station": e.station,
+        "delay_s": e.delay,
+        "mode": e.mode.value,
+    }
+
+
+def replan_document(r: ReplanResult, files: dict[str, bytes]) -> dict[str, Any]:
+    """The content of replan.json (see the module docstring)."""
+    upload: list[str] = []
+    flown: list[str] = []
+    for p in r.plan.drones:
+        for s in p.sorties:
+            paths = [f for f in sortie_paths(p.drone, s.index) if f in files]
+            (upload if s.takeoff >= r.time else flown).extend(paths)
+    return {
+        "event": event_json(r.event),
+        "time_s": r.time,
+        "state": [
+            {
+                "drone": s.drone,
+                "position": list(s.position),
+                "velocity": list(s.velocity),
+                "payload": s.payload,
+                "installed": list(s.installed),
+                "sortie_in_flight": s.sortie,
+                "station": s.station,
+            }
+            for s in r.applied.states
+        ],
+        "left_over": list(r.applied.targets),
+        "candidates": [
+            {"drone": c.drone, "station": c.station, "ready_s": c.ready}
+            for c in r.applied.candidates
+        ],
+        "diff": r.diff.to_json(),
+        "upload": sorted(upload),
+        "already_flown": sorted(flown),
+        "makespan_s": r.plan.makespan,
+        "verdict": {
+            "satisfied": r.verdict.satisfied,
+            "robustness_m": r.verdict.robustness,
+            "epsilon_m": r.verdict.epsilon,
+        },
+    }
+
+
+def replan_artefacts(r: ReplanResult, *, tool_version: str) -> dict[str, bytes]:
+    """Every artefact of the replanned build plus replan.json. Raises MissionError
+    (MC501–MC503) like `emit_artefacts`."""
+    files = emit_artefacts(r.mission, r.plan, r.trajectory, r.verdict, tool_version=tool_version)
+    files["replan.json"] = canonical_json(replan_document(r, files), indent=2)
+    return dict(sorted(files.items()))

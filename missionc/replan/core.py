@@ -1,0 +1,218 @@
+"""replan(): from a built plan and trajectory and one event to a new verified build.
+
+Input: Mission, Plan, Trajectory (a verified build) and an Event. Output: a `ReplanResult`:
+the mission after the event, a Plan over the whole horizon on the same clock (the past
+unchanged, unaffected drones keep their sorties, the left-over targets appended as new
+sorties of the drones that take them), a Trajectory whose prefix up to the event is the
+original one, its Verdict and a structured diff. Raises MissionError: MC601 when the fleet
+cannot absorb the event within the horizon (with the best partial plan), MC602/MC604/MC605
+(see `apply`), MC4xx when the new trajectory does not verify.
+
+Trajectory: the drones whose plan changed are re-solved after their pin (the failed drone
+after the event; a drone given new sorties after the moment it is ready), the others held at
+their original trajectory; if that misses ε, every drone is re-solved from the event on.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass
+
+from missionc.diagnostics import Diagnostic, MissionError
+from missionc.ir.mission import Event, Mission, ObjectiveKind
+from missionc.ir.plan import DronePlan, Plan, Sortie
+from missionc.ir.trajectory import Trajectory
+from missionc.ir.verdict import Verdict
+from missionc.replan.apply import Applied, apply_event
+from missionc.replan.reassign import Reassignment, reassign
+from missionc.trajectory.coupling import TrajectorySettings
+
+
+@dataclass(frozen=True, slots=True)
+class ReplanDiff:
+    """What changed: (target, from drone, to drone); cancelled and added sorties (drone,
+    index); retimed sorties (drone, index, old landing, new landing); drones untouched."""
+
+    reassigned: tuple[tuple[str, str, str], ...]
+    cancelled: tuple[tuple[str, int], ...]
+    added: tuple[tuple[str, int], ...]
+    retimed: tuple[tuple[str, int, float, float], ...]
+    unchanged: tuple[str, ...]
+
+    def to_json(self) -> dict[str, object]:
+        return {
+            "reassigned": [{"target": q, "from": a, "to": b} for q, a, b in self.reassigned],
+            "cancelled": [{"drone": d, "sortie": i} for d, i in self.cancelled],
+            "added": [{"drone": d, "sortie": i} for d, i in self.added],
+            "retimed": [
+                {"drone": d, "sortie": i, "land_was": a, "land": b} for d, i, a, b in self.retimed
+            ],
+            "unchanged": list(self.unchanged),
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class ReplanResult:
+    """The replanned build (see the module docstring); `seconds` per phase."""
+
+    event: Event
+    time: float
+    mission: Mission
+    plan: Plan
+    trajectory: Trajectory
+    verdict: Verdict
+    diff: ReplanDiff
+    applied: Applied
+    reassignment: Reassignment
+    seconds: dict[str, float]
+
+
+def _index(t: float, period: float) -> int:
+    return round(t / period)
+
+
+def merge(mission: Mission, applied: Applied, new: Reassignment, base: Plan) -> Plan:
+    """The kept plans with the new sorties appended (indices continued, the previous last
+    sortie given its refill), as a Plan over the whole horizon."""
+    timing = mission.timing
+    refill = math.ceil(timing.t_refill / timing.period - 1e-9) * timing.period
+    plans: list[DronePlan] = []
+    for dp in applied.kept:
+        extra = new.of(dp.drone)
+        sorties: list[Sortie] = list(dp.sorties)
+        if extra:
+            if sorties:
+                last = sorties[-1]
+                sorties[-1] = dataclasses.replace(last, refill_end=last.land + refill)
+            base_index = len(sorties)
+            sorties += [dataclasses.replace(s, index=base_index + i) for i, s in enumerate(extra)]
+            final = extra[-1].end_station
+        else:
+            final = sorties[-1].end_station if sorties else dp.final_station
+        plans.append(DronePlan(dp.drone, dp.start_station, final, tuple(sorties)))
+    order = {d.name: i for i, d in enumerate(mission.drones)}
+    plans.sort(key=lambda p: order.get(p.drone, len(order)))
+    makespan = max((p.finish for p in plans), default=0.0)
+    total = float(sum(p.length for p in plans))
+    kept_finish = max((p.finish for p in applied.kept), default=0.0)
+    objective = makespan if mission.objective.kind is ObjectiveKind.MAKESPAN else total
+    bound = kept_finish if mission.objective.kind is ObjectiveKind.MAKESPAN else 0.0
+    bound = min(bound, objective)
+    return Plan(
+        mission=mission.name,
+        objective_kind=mission.objective.kind,
+        objective=objective,
+        bound=bound,
+        gap=max(0.0, (objective - bound) / max(abs(objective), 1e-9)),
+        status=base.status,
+        drones=tuple(plans),
+        total_distance=total,
+        makespan=makespan,
+    )
+
+
+def _mc601(applied: Applied, new: Reassignment) -> MissionError:
+    e = applied.event
+    n_left = len(new.unplaced)
+    msg = (
+        f"event `{e.name}`: the fleet cannot absorb the event within the horizon of "
+        f"{applied.mission.timing.horizon:g} s: {n_left} of {len(applied.targets)} "
+        "left-over targets remain"
+    )
+    notes = [
+        f"best partial plan: {len(new.placed)} targets placed"
+        + (f", finishing at {new.finish:g} s" if new.placed else ""),
+        "targets that remain: " + ", ".join(new.unplaced),
+        "drones available: "
+        + (
+            ", ".join(f"{c.drone} (ready {c.ready:g} s at {c.station})" for c in applied.candidates)
+            or "none"
+        ),
+    ]
+    return MissionError(
+        [
+            Diagnostic(
+                "MC601",
+                msg,
+                e.span,
+                hint="add a reserve drone, raise timing.horizon, or accept the partial plan",
+                notes=tuple(notes),
+            )
+        ]
+    )
+
+
+def replan(
+    mission: Mission,
+    plan: Plan,
+    trajectory: Trajectory,
+    event: Event,
+    *,
+    reserve_delay: float | None = None,
+    assign_time_limit: float = 10.0,
+    settings: TrajectorySettings | None = None,
+    verify: bool = True,
+) -> ReplanResult:
+    """The replanned, verified build after `event` (see the module docstring).
+    `reserve_delay` (s, default T_rs): launch delay of a drone waiting on the ground."""
+    from missionc.trajectory.prefix import optimise_with_prefix
+    from missionc.verify import require_verified
+
+    secs: dict[str, float] = {}
+    t0 = time.perf_counter()
+    applied = apply_event(mission, plan, trajectory, event, reserve_delay=reserve_delay)
+    new = reassign(mission, applied.targets, applied.candidates, time_limit=assign_time_limit)
+    secs["assign"] = time.perf_counter() - t0
+    if not new.complete:
+        raise _mc601(applied, new)
+    m2 = applied.mission
+    plan2 = merge(m2, applied, new, plan)
+    period = m2.timing.period
+    k0 = _index(applied.t_pin, period)
+    pins: dict[str, int] = {}
+    if applied.failed is not None:
+        pins[applied.failed] = k0
+    for name, extra in new.sorties:
+        if extra:
+            pins[name] = max(k0, _index(extra[0].takeoff, period) - 1)
+    for d, _i, _, _ in applied.retimed:
+        pins[d] = min(pins.get(d, k0), k0)
+    moving = set(pins) | {p.drone for p in plan2.drones if p.sorties}
+    fallback = {d: k0 for d in sorted(moving)}
+    t1 = time.perf_counter()
+    traj2 = optimise_with_prefix(
+        m2, plan2, trajectory, pins, fallback_pin=fallback, settings=settings
+    )
+    secs["optimise"] = time.perf_counter() - t1
+    t2 = time.perf_counter()
+    if verify:
+        verdict = require_verified(m2, plan2, traj2)
+    else:
+        from missionc.verify import verify as run_verify
+
+        verdict = run_verify(m2, plan2, traj2)
+    secs["verify"] = time.perf_counter() - t2
+    added = tuple(
+        (p.drone, s.index)
+        for p in plan2.drones
+        for s in p.sorties
+        if any(s.takeoff == x.takeoff for x in new.of(p.drone))
+    )
+    to: dict[str, str] = {}
+    for name, extra in new.sorties:
+        for s in extra:
+            for v in s.visits:
+                to[v.target] = name
+    reassigned = tuple((q, a, to[q]) for q, a in applied.origin)
+    changed = set(pins)
+    diff = ReplanDiff(
+        reassigned=reassigned,
+        cancelled=applied.cancelled,
+        added=added,
+        retimed=applied.retimed,
+        unchanged=tuple(d.name for d in m2.drones if d.name not in changed),
+    )
+    secs["total"] = time.perf_counter() - t0
+    return ReplanResult(event, applied.time, m2, plan2, traj2, verdict, diff, applied, new, secs)
