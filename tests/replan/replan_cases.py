@@ -1,0 +1,25 @@
+"""Shared test data for the replanning tests: fixtures built once per session."""
+
+from __future__ import annotations
+
+from functools import cache
+
+from missionc.ir.mission import Mission
+from missionc.ir.plan import Plan
+from missionc.ir.trajectory import Trajectory
+from missionc.syntax.load import load_mission
+
+FIXTURE = "fixtures/paper_mockup.yaml"
+
+
+@cache
+def built(path: str = FIXTURE) -> tuple[Mission, Plan, Trajectory]:
+    from missionc.assign import assign
+    from missionc.trajectory import optimise
+    from missionc.verify import require_verified
+
+    m = load_mission(path)
+    p = assign(m)
+    tr = optimise(m, p)
+    require_verified(m, p, tr)
+    return m, p, tr

@@ -1,0 +1,99 @@
+"""Command-line events, explanation pages of the MC6xx codes, and the contingency table."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import re
+from pathlib import Path
+
+import pytest
+from replan_cases import built
+
+from missionc.diagnostics import MissionError, explain
+from missionc.ir.mission import DroneRole, EventKind, FailureMode
+from missionc.replan import contingencies, parse_event, replan
+
+
+def test_parse_event_forms() -> None:
+    m, _, _ = built()
+    e = parse_event("d1 fails at 48", m)
+    assert (e.kind, e.drone, e.time, e.mode) == (
+        EventKind.DRONE_FAILURE,
+        "d1",
+        48.0,
+        FailureMode.LAND_AT_STATION,
+    )
+    e = parse_event("drone_failure d2 30.5 s land_here", m)
+    assert (e.drone, e.time, e.mode) == ("d2", 30.5, FailureMode.LAND_HERE)
+    e = parse_event("install_failure s01_sw_03", m)
+    assert (e.kind, e.target, e.time) == (EventKind.INSTALL_FAILURE, "s01_sw_03", -1.0)
+    e = parse_event("station_closed rs2 60s", m)
+    assert (e.kind, e.station, e.time) == (EventKind.STATION_CLOSED, "rs2", 60.0)
+    e = parse_event("drone_delay d2 30 10", m)
+    assert (e.kind, e.drone, e.time, e.delay) == (EventKind.DRONE_DELAY, "d2", 30.0, 10.0)
+    assert re.fullmatch(r"[A-Za-z0-9_.-]+", e.name)
+
+
+@pytest.mark.parametrize(
+    ("text", "code"),
+    [
+        ("d9 fails at 48", "MC604"),
+        ("drone_failure d1 soon", "MC603"),
+        ("d1 fails at 48 explode", "MC603"),
+        ("install_failure nowhere", "MC604"),
+        ("station_closed rs9 10", "MC604"),
+        ("d1 dies", "MC603"),
+        ("drone_delay d2 30", "MC603"),
+    ],
+)
+def test_parse_event_errors(text: str, code: str) -> None:
+    m, _, _ = built()
+    with pytest.raises(MissionError) as err:
+        parse_event(text, m)
+    assert err.value.diagnostics[0].code == code
+
+
+def test_every_replan_code_has_a_page() -> None:
+    src = "".join(p.read_text() for p in Path("missionc/replan").glob("*.py"))
+    codes = sorted(set(re.findall(r'"(MC6\d\d)"', src)))
+    assert codes, "no MC6xx code found"
+    for code in codes:
+        page = explain(code)
+        assert page is not None and page.startswith(f"# {code}: "), code
+
+
+def test_mission_file_event_in_flight_home_keeps_the_landing() -> None:
+    m, p, tr = built()
+    ev = m.events[0]  # d1 at 48 s: on its way home after its last install of sortie 0
+    s0 = p.drone_plan("d1").sorties[0]
+    assert s0.visits[-1].end <= ev.time < s0.land
+    r = replan(m, p, tr, ev)
+    assert r.verdict.satisfied
+    assert r.plan.drone_plan("d1").sorties[0].land == s0.land
+    assert r.diff.retimed == ()
+
+
+def test_contingency_table_of_the_mockup() -> None:
+    m, p, tr = built()
+    tab = contingencies(m, p, tr)
+    n_sorties = sum(len(dp.sorties) for dp in p.drones)
+    assert len(tab.rows) == n_sorties
+    assert tab.all_absorbed  # the reserve d3 covers every single loss at a boundary
+    for row in tab.rows:
+        assert row.finish <= m.timing.horizon and row.takers
+    doc = json.loads(json.dumps(tab.to_json()))
+    assert doc["all_absorbed"] is True and len(doc["rows"]) == n_sorties
+    assert "d1" in tab.text() and "sortie 1" in tab.text()
+
+
+def test_contingency_table_without_reserve_reports_losses() -> None:
+    m, p, tr = built()
+    no_reserve = dataclasses.replace(
+        m, drones=tuple(d for d in m.drones if d.role is not DroneRole.RESERVE)
+    )
+    traj = dataclasses.replace(tr, drones=tuple(d for d in tr.drones if d.drone != "d3"))
+    tab = contingencies(no_reserve, p, traj)
+    first = [r for r in tab.rows if r.before_sortie == 0]
+    assert first and all(not r.absorbed and r.remaining > 0 for r in first)
+    assert "remain" in tab.text()
