@@ -7,7 +7,8 @@ event (a failed drone keeps what it flew; its flight in progress ends at its sor
 station with no more installs, or straight down for LAND_HERE), the targets to reassign and
 the candidate drones with the time and station they are ready.
 Errors: MC602 (the event is after the drone finished, or concerns a drone with no plan),
-MC604 (an unknown name), MC605 (an event kind replanning does not handle).
+MC604 (an unknown name), MC605 (an event kind replanning does not handle), MC601 (a delay
+that pushes the sortie in flight past the horizon).
 """
 
 from __future__ import annotations
@@ -166,6 +167,98 @@ def _candidates(
     return tuple(out)
 
 
+def _shifted(s: Sortie, t: float, dt: float) -> Sortie:
+    """Every time of `s` at or after t moved by dt (a hold in progress lasts dt longer)."""
+
+    def mv(x: float) -> float:
+        return x + dt if x >= t else x
+
+    return dataclasses.replace(
+        s,
+        takeoff=mv(s.takeoff),
+        land=mv(s.land),
+        refill_end=mv(s.refill_end),
+        visits=tuple(dataclasses.replace(v, start=mv(v.start), end=mv(v.end)) for v in s.visits),
+    )
+
+
+def _delay(
+    mission: Mission,
+    plan: Plan,
+    trajectory: Trajectory,
+    event: Event,
+    reserve_delay: float,
+    sink: DiagnosticSink,
+) -> Applied:
+    """DRONE_DELAY: the drone's plan from t on is late by the delay (rounded up to T); the
+    sorties that would then land after the horizon are cancelled and their targets
+    reassigned to the other drones (the drone ends where its last kept sortie lands)."""
+    names = {p.drone for p in plan.drones}
+    if event.drone not in {d.name for d in mission.drones}:
+        sink.error("MC604", f"event `{event.name}`: the mission has no drone `{event.drone}`")
+        sink.check()
+    assert event.drone is not None
+    t, period = event.time, mission.timing.period
+    sorties = plan.drone_plan(event.drone).sorties if event.drone in names else ()
+    if not sorties or t >= sorties[-1].land:
+        sink.error(
+            "MC602",
+            f"event `{event.name}`: drone `{event.drone}` is delayed at {t:g} s but has no "
+            "sortie left to fly; nothing to replan",
+            event.span,
+            hint="give a time before the drone's last landing",
+        )
+        sink.check()
+    dt = ceil_period(event.delay, period)
+    states = fleet_state(mission, plan, trajectory, t)
+    moved = [_shifted(s, t, dt) for s in sorties]
+    horizon = mission.timing.horizon
+    keep = [s for s in moved if s.land <= horizon + 1e-9]
+    drop = [s for s in moved if s.land > horizon + 1e-9]
+    if any(s.takeoff < t for s in drop):
+        sink.error(
+            "MC601",
+            f"event `{event.name}`: delayed by {dt:g} s, drone `{event.drone}` would land its "
+            f"sortie in flight after the horizon of {horizon:g} s",
+            event.span,
+            hint="a shorter delay, or treat it as a drone_failure (its targets are reassigned)",
+        )
+        sink.check()
+    retimed = [
+        (event.drone, a.index, a.land, b.land)
+        for a, b in zip(sorties, keep, strict=False)
+        if a != b
+    ]
+    if keep:
+        keep[-1] = _final(keep[-1]) if drop else keep[-1]
+    final = keep[-1].end_station if keep else mission.drone(event.drone).start
+    dp = plan.drone_plan(event.drone)
+    cut = DronePlan(event.drone, dp.start_station, final, tuple(keep))
+    left = tuple(v.target for s in drop for v in s.visits)
+    new_mission = mission
+    if final != mission.drone(event.drone).home:
+        drones = tuple(
+            dataclasses.replace(d, home=final) if d.name == event.drone else d
+            for d in mission.drones
+        )
+        new_mission = dataclasses.replace(mission, drones=drones)
+    kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
+    cands = _candidates(mission, plan, trajectory, states, event.drone, t, reserve_delay)
+    return Applied(
+        event,
+        t,
+        new_mission,
+        kept,
+        left,
+        tuple((q, event.drone) for q in left),
+        cands,
+        None,
+        tuple(states[d.name] for d in mission.drones),
+        tuple((event.drone, s.index) for s in drop),
+        tuple(retimed),
+    )
+
+
 def apply_event(
     mission: Mission,
     plan: Plan,
@@ -265,11 +358,13 @@ def apply_event(
             (),
             (),
         )
+    if event.kind is EventKind.DRONE_DELAY:
+        return _delay(mission, plan, trajectory, event, delay, sink)
     sink.error(
         "MC605",
         f"event `{event.name}`: replanning does not handle `{event.kind.value}` events yet",
         span,
-        hint="drone_failure and install_failure events are replanned",
+        hint="drone_failure, install_failure and drone_delay events are replanned",
     )
     sink.check()
     raise AssertionError("unreachable")

@@ -169,3 +169,26 @@ def test_unsupported_event_kind_is_mc605() -> None:
 def test_failure_mode_default_is_land_at_station() -> None:
     m, _, _ = built()
     assert parse_event("d1 fails at 48", m).mode is FailureMode.LAND_AT_STATION
+
+
+def test_drone_delay_retimes_the_rest_of_its_plan() -> None:
+    m, p, tr = built()
+    s1 = p.drone_plan("d2").sorties[1]
+    t = p.drone_plan("d2").sorties[0].land + 2.0  # during d2's refill
+    r = replan(m, p, tr, parse_event(f"drone_delay d2 {t:g} 6", m))
+    assert r.verdict.satisfied
+    _check_targets(m, r)
+    new1 = r.plan.drone_plan("d2").sorties[1]
+    assert new1.takeoff == s1.takeoff + 6 and new1.land == s1.land + 6
+    assert r.plan.drone_plan("d1") == p.drone_plan("d1")
+    _check_prefix(tr, r.trajectory, round(t // m.timing.period))
+
+
+def test_drone_delay_past_the_horizon_hands_the_sortie_over() -> None:
+    m, p, tr = built()
+    t = p.drone_plan("d2").sorties[0].land + 2.0
+    r = replan(m, p, tr, parse_event(f"drone_delay d2 {t:g} 20", m))
+    assert r.verdict.satisfied
+    _check_targets(m, r)
+    assert ("d2", 1) in r.diff.cancelled
+    assert {b for _, a, b in r.diff.reassigned} == {"d3"}
