@@ -7,7 +7,8 @@
 The robustness reported is the verifier's (exact, at T_s, with the checks between samples).
 Writes bench/results/trajectory.json and trajectory.md. `MISSIONC_BENCH_SMOOTH_MAX_S` (default
 300) is IPOPT's CPU-time limit of a smooth run, and smooth runs are skipped for missions whose
-epigraph run took longer than 1/10 of it.
+epigraph run took longer than 1/10 of it. `MISSIONC_BENCH_TRAJECTORY_PARTS=growth` reruns the
+growth lines only, keeping the fixture figures of the previous run.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ GROWTH_SPANS = (1, 2, 4)
 def growth_yaml(spans: int) -> str:
     """A straight line of `spans` spans of 300 m (towers 40 m, one shield wire, sag 3 m,
     diverters every 10 m kept 10 m from the towers: 28 per span), one station 40 m to the side
-    of every span with two drones of capacity 5; horizon 10 min."""
+    of every span with two drones of capacity 5; horizon 15 min (N = 900)."""
     towers = "\n".join(
         f"    - {{name: tw{k:02d}, position: [{300 * k}, 0], height: 40, footprint: [4, 4]}}"
         for k in range(spans + 1)
@@ -69,7 +70,7 @@ stations:
 {chr(10).join(stations)}
 drones:
 {chr(10).join(drones)}
-timing: {{horizon: 10 min, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}}
+timing: {{horizon: 15 min, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}}
 safety: {{separation: 5 m, epsilon: 0.1 m}}
 objective: {{kind: makespan, energy_weight: 0.01}}
 """
@@ -183,11 +184,16 @@ def _md(results: dict[str, Any]) -> str:
 
 def main() -> None:
     smooth_max_s = float(os.environ.get("MISSIONC_BENCH_SMOOTH_MAX_S", "300"))
+    parts = os.environ.get("MISSIONC_BENCH_TRAJECTORY_PARTS", "fixtures,growth").split(",")
     results: dict[str, Any] = {}
-    for name in ("paper_mockup", "line_1span"):
+    previous = RESULTS / "trajectory.json"
+    if "fixtures" not in parts and previous.is_file():  # keep the fixture figures of a run
+        old = json.loads(previous.read_text())
+        results.update({k: v for k, v in old.items() if not k.startswith("growth_")})
+    for name in ("paper_mockup", "line_1span") if "fixtures" in parts else ():
         print("==", name, flush=True)
         results[name] = bench_mission(load_mission(str(FIXTURES / f"{name}.yaml")), smooth_max_s)
-    for spans in GROWTH_SPANS:
+    for spans in GROWTH_SPANS if "growth" in parts else ():
         print("== growth", spans, flush=True)
         m = load_mission_text(growth_yaml(spans), f"<growth {spans}>")
         t0 = time.perf_counter()
