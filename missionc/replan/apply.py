@@ -21,7 +21,16 @@ import numpy as np
 
 from missionc.assign.legs import axis_time, detour
 from missionc.diagnostics import DiagnosticSink
-from missionc.ir.mission import Box, Event, EventKind, FailureMode, Mission, Station, Vec3
+from missionc.ir.mission import (
+    Box,
+    DroneRole,
+    Event,
+    EventKind,
+    FailureMode,
+    Mission,
+    Station,
+    Vec3,
+)
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.reassign import Candidate
@@ -130,29 +139,31 @@ def _cut_failed(
 
 def _candidates(
     mission: Mission,
-    plan: Plan,
+    plans: tuple[DronePlan, ...],
     traj: Trajectory,
-    states: dict[str, DroneState],
     exclude: str | None,
     t: float,
     reserve_delay: float,
 ) -> tuple[Candidate, ...]:
-    """Drones that can fly more sorties: after their last landing (at a station), or, for a
-    drone with no sortie, at t + `reserve_delay` from its pad."""
+    """Drones that can fly more sorties: after their last kept landing (at a station) and a
+    refill; a drone with no sortie from its pad at t (an active drone) or at t +
+    `reserve_delay` (a reserve waiting on the ground)."""
     timing = mission.timing
     stations = {s.name for s in mission.stations}
+    by_name = {p.drone: p.sorties for p in plans}
     out = []
     for d in mission.drones:
         if d.name == exclude:
             continue
-        sorties = (
-            plan.drone_plan(d.name).sorties if d.name in {p.drone for p in plan.drones} else ()
-        )
+        sorties = by_name.get(d.name, ())
         if sorties:
             last = sorties[-1]
             if last.end_station not in stations:
                 continue
-            ready = states[d.name].free_at
+            ready = max(
+                ceil_period(last.land + timing.t_refill, timing.period),
+                ceil_period(t, timing.period),
+            )
             pad = position_at(traj.drone(d.name), timing.period, timing.sample_period, last.land)
             box = mission.station(last.end_station).box
             pad = (
@@ -162,9 +173,51 @@ def _candidates(
             )
             out.append(Candidate(d.name, last.end_station, pad, ready))
         else:
-            ready = ceil_period(t + reserve_delay, timing.period)
-            out.append(Candidate(d.name, d.start, d.pad, ready))
+            wait = reserve_delay if d.role is DroneRole.RESERVE else 0.0
+            out.append(Candidate(d.name, d.start, d.pad, ceil_period(t + wait, timing.period)))
     return tuple(out)
+
+
+def repool(
+    mission: Mission, trajectory: Trajectory, applied: Applied, reserve_delay: float
+) -> Applied:
+    """A wider change: also cancel every sortie that takes off at or after the event (of all
+    drones but the failed or delayed one) and pool its targets with the left-over ones; a
+    drone left without a new sortie ends where its last kept sortie lands. `applied` itself
+    when there is no such sortie."""
+    t = applied.time
+    fixed = applied.failed or (
+        applied.event.drone if applied.event.kind is EventKind.DRONE_DELAY else None
+    )
+    kept: list[DronePlan] = []
+    extra: list[tuple[str, str]] = []
+    cancelled = list(applied.cancelled)
+    for dp in applied.kept:
+        drop = [s for s in dp.sorties if s.takeoff >= t]
+        if dp.drone == fixed or not drop:
+            kept.append(dp)
+            continue
+        keep = [s for s in dp.sorties if s.takeoff < t]
+        if keep:
+            keep[-1] = _final(keep[-1])
+        final = keep[-1].end_station if keep else dp.start_station
+        kept.append(DronePlan(dp.drone, dp.start_station, final, tuple(keep)))
+        for s in drop:
+            cancelled.append((dp.drone, s.index))
+            extra += [(v.target, dp.drone) for v in s.visits]
+    if not extra:
+        return applied
+    pooled = {q for q, _ in applied.origin} | {q for q, _ in extra}
+    origin = dict(applied.origin) | dict(extra)
+    order = [q.name for q in mission.targets if q.name in pooled]
+    return dataclasses.replace(
+        applied,
+        kept=tuple(kept),
+        targets=tuple(order),
+        origin=tuple((q, origin[q]) for q in order),
+        candidates=_candidates(mission, tuple(kept), trajectory, fixed, t, reserve_delay),
+        cancelled=tuple(cancelled),
+    )
 
 
 def _shifted(s: Sortie, t: float, dt: float) -> Sortie:
@@ -243,7 +296,7 @@ def _delay(
         )
         new_mission = dataclasses.replace(mission, drones=drones)
     kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
-    cands = _candidates(mission, plan, trajectory, states, event.drone, t, reserve_delay)
+    cands = _candidates(mission, kept, trajectory, event.drone, t, reserve_delay)
     return Applied(
         event,
         t,
@@ -309,7 +362,7 @@ def apply_event(
         done = {v.target for s in cut.sorties for v in s.visits}
         left = tuple(v.target for s in dp.sorties for v in s.visits if v.target not in done)
         kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
-        cands = _candidates(mission, plan, trajectory, states, event.drone, t, delay)
+        cands = _candidates(mission, kept, trajectory, event.drone, t, delay)
         return Applied(
             event,
             t,
@@ -342,8 +395,7 @@ def apply_event(
                 for s in p.sorties
             )
             kept_plans.append(dataclasses.replace(p, sorties=ss))
-        cut_plan = dataclasses.replace(plan, drones=tuple(kept_plans))
-        cands = _candidates(mission, cut_plan, trajectory, states, None, t, delay)
+        cands = _candidates(mission, tuple(kept_plans), trajectory, None, t, delay)
         assert event.target is not None
         return Applied(
             event,

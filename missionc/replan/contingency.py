@@ -3,11 +3,13 @@
 Input: a built Mission, Plan and Trajectory. Output: a `ContingencyTable`, one row per
 (drone, boundary): the drone fails on the ground just before sortie k takes off (t = 0 for
 the first sortie, else the landing of sortie k − 1) with LAND_AT_STATION; its left-over
-targets are reassigned as `replan` would (`apply_event` + `reassign`). Feasibility only: the
-assignment is solved, the trajectories are not (a replan may still fail in the trajectory
-stage, which the table does not show); a row says who takes over, when the last new sortie
-lands, or how many targets would remain (the best partial plan). Text for the terminal,
-JSON for the manifest.
+targets are reassigned with `apply_event` + `absorb`, by default the narrow way only (the
+other drones keep their plans and take more work after their last landing; `replan` would
+next try pooling every sortie not yet started, which `wide=True` adds). Feasibility only:
+the assignment is solved, the trajectories are not (a replan may still fail in the
+trajectory stage, which the table does not show). A row says who takes over and when the
+last sortie lands, or how many targets would remain. Text for the terminal, JSON for the
+manifest.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from missionc.ir.mission import Event, EventKind, FailureMode, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.apply import apply_event
-from missionc.replan.reassign import reassign
+from missionc.replan.core import absorb
 
 
 @dataclass(frozen=True, slots=True)
@@ -63,7 +65,8 @@ class ContingencyTable:
         return {
             "mission": self.mission,
             "horizon_s": self.horizon,
-            "method": "assignment only (trajectories not solved), land_at_station at the boundary",
+            "method": "assignment only (trajectories not solved), land_at_station at the "
+            "boundary, other drones' plans kept",
             "rows": [r.to_json() for r in self.rows],
             "all_absorbed": self.all_absorbed,
         }
@@ -101,8 +104,14 @@ def contingencies(
     *,
     reserve_delay: float | None = None,
     time_limit: float = 10.0,
+    partial: bool = False,
+    wide: bool = False,
 ) -> ContingencyTable:
-    """The table of the module docstring (drones in mission order, boundaries in time)."""
+    """The table of the module docstring (drones in mission order, boundaries in time).
+    Fast by default: only the narrow reassignment (other plans kept) and, for a failure not
+    absorbed, all its left-over targets count as remaining. `partial` searches the best
+    partial plan; `wide` also pools the sorties not yet started, as `replan` does (both
+    can take minutes on a line)."""
     t0 = time.perf_counter()
     rows: list[ContingencyRow] = []
     for d in mission.drones:
@@ -117,7 +126,15 @@ def contingencies(
                 mode=FailureMode.LAND_AT_STATION,
             )
             applied = apply_event(mission, plan, trajectory, ev, reserve_delay=reserve_delay)
-            new = reassign(mission, applied.targets, applied.candidates, time_limit=time_limit)
+            applied, new = absorb(
+                mission,
+                trajectory,
+                applied,
+                reserve_delay=reserve_delay,
+                time_limit=time_limit,
+                partial=partial,
+                wide=wide,
+            )
             kept_finish = max((p.finish for p in applied.kept), default=0.0)
             rows.append(
                 ContingencyRow(

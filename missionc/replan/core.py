@@ -25,7 +25,7 @@ from missionc.ir.mission import Event, Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
-from missionc.replan.apply import Applied, apply_event
+from missionc.replan.apply import Applied, apply_event, repool
 from missionc.replan.reassign import Reassignment, reassign
 from missionc.trajectory.coupling import TrajectorySettings
 
@@ -113,6 +113,87 @@ def merge(mission: Mission, applied: Applied, new: Reassignment, base: Plan) -> 
     )
 
 
+def absorb(
+    mission: Mission,
+    trajectory: Trajectory,
+    applied: Applied,
+    *,
+    reserve_delay: float | None = None,
+    time_limit: float = 10.0,
+    partial: bool = True,
+    wide: bool = True,
+) -> tuple[Applied, Reassignment]:
+    """Reassign the left-over targets: first with every other drone's plan kept (new sorties
+    after its last landing); when that cannot place them all, with every sortie that takes
+    off at or after the event pooled too (`repool`). With `partial`, an incomplete answer
+    holds the best partial plan found (fewest targets unplaced). Without `wide`, only the
+    first step is tried."""
+    delay = mission.timing.t_refill if reserve_delay is None else reserve_delay
+    new = reassign(
+        mission, applied.targets, applied.candidates, time_limit=time_limit, partial=False
+    )
+    if new.complete:
+        return applied, new
+    pooled = repool(mission, trajectory, applied, delay) if wide else applied
+    broad: Reassignment | None = None
+    if pooled is not applied:
+        broad = reassign(
+            mission, pooled.targets, pooled.candidates, time_limit=time_limit, partial=partial
+        )
+        if broad.complete:
+            return pooled, broad
+    if not partial:
+        return applied, new
+    narrow = reassign(mission, applied.targets, applied.candidates, time_limit=time_limit)
+    if broad is not None and len(broad.unplaced) < len(narrow.unplaced):
+        return pooled, broad
+    return applied, narrow
+
+
+def _homes(mission: Mission, plan: Plan) -> Mission:
+    """A drone whose plan now ends at another station than its home ends its day there."""
+    ends = {p.drone: p.sorties[-1].end_station for p in plan.drones if p.sorties}
+    drones = tuple(
+        dataclasses.replace(d, home=ends[d.name])
+        if d.name in ends and mission.home_box(d) != mission.station(ends[d.name]).box
+        else d
+        for d in mission.drones
+    )
+    return dataclasses.replace(mission, drones=drones)
+
+
+def _same(a: Sortie, b: Sortie) -> bool:
+    """Equal but for the refill (which does not move the drone: it stays in the station)."""
+    return (a.takeoff, a.land, a.visits, a.start_station, a.end_station) == (
+        b.takeoff,
+        b.land,
+        b.visits,
+        b.start_station,
+        b.end_station,
+    )
+
+
+def _pins(old: Plan, new: Plan, t: float, k0: int, period: float) -> dict[str, int]:
+    """Per drone whose plan changed, the last waypoint its trajectory keeps: the waypoint
+    before its first changed sortie takes off, and at most the event's."""
+    before = {p.drone: p.sorties for p in old.drones}
+    pins: dict[str, int] = {}
+    for p in new.drones:
+        was = before.get(p.drone, ())
+        first: float | None = None
+        for i in range(max(len(was), len(p.sorties))):
+            a = was[i] if i < len(was) else None
+            b = p.sorties[i] if i < len(p.sorties) else None
+            if a is not None and b is not None and _same(a, b):
+                continue
+            first = min(x.takeoff for x in (a, b) if x is not None)
+            break
+        if first is None:
+            continue
+        pins[p.drone] = max(k0, _index(first, period) - 1) if first >= t else k0
+    return pins
+
+
 def _mc601(applied: Applied, new: Reassignment) -> MissionError:
     e = applied.event
     n_left = len(new.unplaced)
@@ -163,22 +244,17 @@ def replan(
     secs: dict[str, float] = {}
     t0 = time.perf_counter()
     applied = apply_event(mission, plan, trajectory, event, reserve_delay=reserve_delay)
-    new = reassign(mission, applied.targets, applied.candidates, time_limit=assign_time_limit)
+    applied, new = absorb(
+        mission, trajectory, applied, reserve_delay=reserve_delay, time_limit=assign_time_limit
+    )
     secs["assign"] = time.perf_counter() - t0
     if not new.complete:
         raise _mc601(applied, new)
-    m2 = applied.mission
-    plan2 = merge(m2, applied, new, plan)
+    plan2 = merge(applied.mission, applied, new, plan)
+    m2 = _homes(applied.mission, plan2)
     period = m2.timing.period
     k0 = _index(applied.t_pin, period)
-    pins: dict[str, int] = {}
-    if applied.failed is not None:
-        pins[applied.failed] = k0
-    for name, extra in new.sorties:
-        if extra:
-            pins[name] = max(k0, _index(extra[0].takeoff, period) - 1)
-    for d, _i, _, _ in applied.retimed:
-        pins[d] = min(pins.get(d, k0), k0)
+    pins = _pins(plan, plan2, applied.time, k0, period)
     moving = set(pins) | {p.drone for p in plan2.drones if p.sorties}
     fallback = {d: k0 for d in sorted(moving)}
     t1 = time.perf_counter()
