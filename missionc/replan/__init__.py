@@ -3,14 +3,16 @@
 `parse_event(text, mission) -> Event` (command-line syntax); `replan(mission, plan,
 trajectory, event) -> ReplanResult`; `replan_artefacts(result, ...) -> dict[str, bytes]`
 (for BUILD_DIR/replan/<event>/); `contingencies(mission, plan, trajectory) ->
-ContingencyTable` (every drone lost at every sortie boundary, assignment only).
+ContingencyTable` (every drone lost at every sortie boundary, assignment only);
+`load_build(build_dir)`, `replan_files(...)`, `replan_folder(event)` for the CLI.
 """
 
 from __future__ import annotations
 
 from missionc.replan.artefacts import replan_artefacts
+from missionc.replan.build import load_build, replan_files, replan_folder
 from missionc.replan.contingency import ContingencyRow, ContingencyTable, contingencies
-from missionc.replan.core import ReplanDiff, ReplanResult, replan
+from missionc.replan.core import ReplanDiff, ReplanResult, absorb, replan
 from missionc.replan.events import event_name, parse_event
 
 __all__ = [
@@ -18,9 +20,13 @@ __all__ = [
     "ContingencyTable",
     "ReplanDiff",
     "ReplanResult",
+    "absorb",
     "contingencies",
     "event_name",
+    "load_build",
     "parse_event",
     "replan",
     "replan_artefacts",
+    "replan_files",
+    "replan_folder",
 ]
