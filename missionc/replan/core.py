@@ -122,12 +122,13 @@ def absorb(
     time_limit: float = 10.0,
     partial: bool = True,
     wide: bool = True,
+    first_fit: bool = False,
 ) -> tuple[Applied, Reassignment]:
     """Reassign the left-over targets: first with every other drone's plan kept (new sorties
     after its last landing); when that cannot place them all, with every sortie that takes
     off at or after the event pooled too (`repool`). With `partial`, an incomplete answer
     holds the best partial plan found (fewest targets unplaced). Without `wide`, only the
-    first step is tried."""
+    first step is tried; `first_fit` is passed to `reassign`."""
     delay = mission.timing.t_refill if reserve_delay is None else reserve_delay
     new = reassign(
         mission, applied.targets, applied.candidates, time_limit=time_limit, partial=False
@@ -138,7 +139,12 @@ def absorb(
     broad: Reassignment | None = None
     if pooled is not applied:
         broad = reassign(
-            mission, pooled.targets, pooled.candidates, time_limit=time_limit, partial=partial
+            mission,
+            pooled.targets,
+            pooled.candidates,
+            time_limit=time_limit,
+            partial=partial,
+            first_fit=first_fit,
         )
         if broad.complete:
             return pooled, broad

@@ -128,10 +128,12 @@ def reassign(
     *,
     time_limit: float = 10.0,
     partial: bool = True,
+    first_fit: bool = False,
 ) -> Reassignment:
     """Place `targets` on the candidates (see the module docstring). When no candidate set
     places them all and `partial`, the largest leading share (line order) that fits is
-    returned with the rest in `unplaced`."""
+    returned with the rest in `unplaced`. With `first_fit`, the first candidate set (in ready
+    order) that places them all is taken, not the one that finishes first (fewer solves)."""
     order = sorted(candidates, key=lambda c: (c.ready, c.drone))
     ordered_targets = [t.name for t in mission.targets if t.name in set(targets)]
     if not ordered_targets:
@@ -145,6 +147,8 @@ def reassign(
         got = _try(mission, ordered_targets, order[:k], time_limit)
         if got is not None and (best is None or got[1] < best[1] - 1e-9):
             best = got
+            if first_fit:
+                break
     if best is not None:
         return Reassignment(best[0], tuple(ordered_targets), (), best[1], solves)
     if not partial or not order:
