@@ -68,6 +68,30 @@ class ReplanResult:
     reassignment: Reassignment
     seconds: dict[str, float]
 
+    def summary(self) -> str:
+        """A few lines for the terminal: the event, what changed, the new verdict."""
+        e, d = self.event, self.diff
+        lines = [f"event `{e.name}` ({e.kind.value}) at {self.time:g} s"]
+        if d.reassigned:
+            moves = ", ".join(f"{q} {a}->{b}" for q, a, b in d.reassigned)
+            lines.append(f"  reassigned: {moves}")
+        for label, items in (("cancelled", d.cancelled), ("added", d.added)):
+            if items:
+                lines.append(f"  {label}: " + ", ".join(f"{x}#{i}" for x, i in items))
+        if d.retimed:
+            lines.append(
+                "  retimed: "
+                + ", ".join(f"{x}#{i} lands {a:g}->{b:g} s" for x, i, a, b in d.retimed)
+            )
+        lines.append(f"  unchanged: {', '.join(d.unchanged) or '-'}")
+        v = self.verdict
+        state = "verified" if v.satisfied else "NOT verified"
+        lines.append(
+            f"  {state}, robustness {v.robustness:.3f} m >= epsilon {v.epsilon:g} m; "
+            f"makespan {self.plan.makespan:g} s"
+        )
+        return "\n".join(lines) + "\n"
+
 
 def _index(t: float, period: float) -> int:
     return round(t / period)

@@ -192,3 +192,9 @@ def test_drone_delay_past_the_horizon_hands_the_sortie_over() -> None:
     _check_targets(m, r)
     assert ("d2", 1) in r.diff.cancelled
     assert {b for _, a, b in r.diff.reassigned} == {"d3"}
+
+
+def test_summary_names_the_moves() -> None:
+    r = lost_after_first_sortie()
+    text = r.summary()
+    assert "d1->d3" in text and "verified" in text and r.event.name in text
