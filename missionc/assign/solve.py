@@ -25,7 +25,12 @@ from missionc.assign.columns import Layout, with_ferries
 from missionc.assign.master import MasterResult, column_generation, solve_master
 from missionc.assign.schedule import drone_plans, total_length
 from missionc.assign.trips import Geometry, TripPool, geometry, trip_pool
-from missionc.assign.twostage import selection_layout, subpool
+from missionc.assign.twostage import (
+    greedy_selection,
+    list_schedule,
+    selection_layout,
+    subpool,
+)
 from missionc.diagnostics import DiagnosticSink
 from missionc.ir.mission import DroneRole, Mission, ObjectiveKind
 from missionc.ir.plan import Plan, SolveStatus
@@ -240,15 +245,48 @@ def _two_stage(
     """Select trips for the fleet, then give them to drones (see `twostage`)."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
     sel_layout = selection_layout(mission, geo, pool, reserves=reserves)
-    sel = solve_master(sel_layout, (0.5 if makespan else 0.8) * _left(until), gap)
-    if not _ok(sel):
+    sel = solve_master(sel_layout, (0.35 if makespan else 0.8) * _left(until), gap)
+    if _ok(sel):
+        trips = tuple(r for r in sel.chosen[0] if pool.size[r] > 0)
+    elif sel.status == "infeasible":
         return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
-    trips = tuple(r for r in sel.chosen[0] if pool.size[r] > 0)
+    else:
+        fleet = [d for d in mission.drones if d.role is DroneRole.ACTIVE or reserves]
+        cap = min((d.capacity for d in fleet), default=0)
+        greedy = greedy_selection(geo, pool, cap)
+        if greedy is None:
+            return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
+        trips = greedy
+        sel = dataclasses.replace(sel, status="time_limit")
     sub, keep = subpool(pool, trips)
-    share = 0.7 if makespan else 1.0
+    lb_span = 0.0
+    if makespan:
+        soon = time.monotonic() + 0.2 * max(0.0, until - time.monotonic())
+        lb_span = _makespan_bound(mission, geo, pool, reserves, soon)
+    share = 0.8 if makespan else 1.0
     res = solve_master(layout(mission, geo, sub, reserves=reserves), share * _left(until), gap)
     if not _ok(res):
-        return Outcome((), np.inf, sel.bound, "no_solution", "two-stage", sel.n_columns)
+        listed = list_schedule(mission, geo, pool, trips, reserves=reserves)
+        if listed is None:
+            fleet = [d for d in mission.drones if d.role is DroneRole.ACTIVE or reserves]
+            rounds = greedy_selection(geo, pool, min((d.capacity for d in fleet), default=0))
+            if rounds is not None:
+                listed = list_schedule(mission, geo, pool, rounds, reserves=reserves)
+        if listed is None:
+            return Outcome((), np.inf, sel.bound, "no_solution", "two-stage", sel.n_columns)
+        dist = float(sum(pool.dist[r] for per in listed for r in per))
+        if not makespan:
+            bound = min(sel.bound, dist) if sel.certified else 0.0
+            return Outcome(listed, dist, bound, "time_limit", "two-stage+list", sel.n_columns)
+        span = max(
+            (sum(int(pool.time[d, r]) + geo.refill for r in per) - geo.refill if per else 0)
+            for d, per in enumerate(listed)
+        )
+        period = mission.timing.period
+        lb = min(lb_span, float(span))
+        return Outcome(
+            listed, span * period, lb * period, "time_limit", "two-stage+list", sel.n_columns
+        )
     n_cols = sel.n_columns + res.n_columns
     if not makespan:
         chosen = tuple(tuple(int(keep[r]) for r in per) for per in res.chosen)
@@ -263,7 +301,7 @@ def _two_stage(
     )
     per_sub = res_d.chosen if _ok(res_d) else res.chosen
     chosen = tuple(tuple(int(keep[r]) for r in per) for per in per_sub)
-    lb = _makespan_bound(mission, geo, pool, reserves, until)
+    lb = lb_span
     obj, bound = res.objective * period, min(lb, res.objective) * period
     status = _status(obj, bound, gap, "optimal", res.status)
     return Outcome(chosen, obj, bound, status, "two-stage", n_cols)
@@ -329,7 +367,7 @@ def solve(
                 out = _better(out, _joint(mission, geo, pool, reserves, until, g), g)
         if out.found:
             break
-    if not out.found and out.status in ("infeasible", "no_solution"):
+    if not out.found and (out.status == "infeasible" or (small and out.status == "no_solution")):
         out = _over_horizon(mission, geo, pool, tl, g, sink, proven=out.status == "infeasible")
         sink.check()
     if not out.found or out.status not in _STATUS:

@@ -70,3 +70,75 @@ def subpool(pool: TripPool, trips: tuple[int, ...]) -> tuple[TripPool, np.ndarra
         pool.complete,
     )
     return sub, keep
+
+
+def greedy_selection(geo: Geometry, pool: TripPool, cap: int) -> tuple[int, ...] | None:
+    """A feasible selection without a solver: the targets in line order cut into runs of
+    `cap`, each flown as the shortest round trip over exactly that run (None when the pool
+    lacks one)."""
+    if cap < 1:
+        return None
+    by_rank = np.argsort(geo.rank, kind="stable")
+    srt = np.sort(np.where(pool.targets >= 0, pool.targets, np.iinfo(np.int64).max), axis=1)
+    best: dict[tuple[int, ...], int] = {}
+    for r in np.nonzero((pool.size > 0) & (pool.start == pool.end))[0].tolist():
+        key = tuple(x for x in srt[r].tolist() if x != np.iinfo(np.int64).max)
+        if key not in best or pool.dist[r] < pool.dist[best[key]] - 1e-12:
+            best[key] = r
+    out: list[int] = []
+    for k in range(0, len(by_rank), cap):
+        key = tuple(sorted(int(j) for j in by_rank[k : k + cap]))
+        if key not in best:
+            return None
+        out.append(best[key])
+    return tuple(out)
+
+
+def list_schedule(
+    mission: Mission, geo: Geometry, pool: TripPool, trips: tuple[int, ...], *, reserves: bool
+) -> tuple[tuple[int, ...], ...] | None:
+    """A feasible assignment without a solver: trips longest first, each to the drone that
+    would finish it (and get home) earliest, ferrying between stations when the trip starts
+    elsewhere. None when the horizon is exceeded."""
+    n_drones = len(mission.drones)
+    ferry: dict[tuple[int, int], int] = {}
+    for r in np.nonzero(pool.size == 0)[0].tolist():
+        ferry.setdefault((int(pool.start[r]), int(pool.end[r])), r)
+    load = [0] * n_drones
+    here = [int(x) for x in geo.start]
+    per: list[list[int]] = [[] for _ in range(n_drones)]
+
+    def hop(d: int, a: int, b: int) -> int:
+        return 0 if a == b else int(pool.time[d, ferry[(a, b)]]) + geo.refill
+
+    order = sorted(trips, key=lambda r: (-int(pool.time[:, r].min()), r))
+    for r in order:
+        s, e = int(pool.start[r]), int(pool.end[r])
+        best: tuple[int, int, int] | None = None
+        for d, dr in enumerate(mission.drones):
+            if dr.role is not DroneRole.ACTIVE and not reserves:
+                continue
+            if dr.capacity < int(pool.size[r]) or ((here[d], s) not in ferry and here[d] != s):
+                continue
+            home = int(geo.home[d])
+            if e != home and (e, home) not in ferry:
+                continue
+            done = load[d] + hop(d, here[d], s) + int(pool.time[d, r]) + geo.refill
+            finish = done + hop(d, e, home)
+            if best is None or (finish, d) < (best[0], best[1]):
+                best = (finish, d, done)
+        if best is None:
+            return None
+        _, d, done = best
+        if here[d] != s:
+            per[d].append(ferry[(here[d], s)])
+        per[d].append(r)
+        load[d], here[d] = done, e
+    for d in range(n_drones):
+        home = int(geo.home[d])
+        if here[d] != home:
+            per[d].append(ferry[(here[d], home)])
+            load[d] += hop(d, here[d], home)
+        if per[d] and load[d] - geo.refill > geo.horizon:
+            return None
+    return tuple(tuple(sorted(p)) for p in per)
