@@ -81,16 +81,17 @@ def _neglected_tighter(
     mission: Mission, sol: GroupSolution, dense: Mapping[str, FloatArray], terms: Terms
 ) -> bool:
     """True when a margin not in the NLP is below the solution's ρ (needs another round)."""
+    tol = mission.export.path_tolerance
     rho = sol.rho - 1e-6
     ws = mission.workspace
-    gamma = mission.safety.separation
+    gamma = mission.safety.separation + 2.0 * tol
     for d in sol.drones:
         p = dense[d]
-        inner = np.minimum(p - np.asarray(ws.lo), np.asarray(ws.hi) - p).min(axis=1)
+        inner = np.minimum(p - np.asarray(ws.lo), np.asarray(ws.hi) - p).min(axis=1) - tol
         if inner.min() < rho:
             return True
         for q, obs in enumerate(mission.obstacles):
-            clear = face_margins(p, obs.box).max(axis=1)
+            clear = face_margins(p, obs.box).max(axis=1) - tol
             faces = terms.obstacles.get(d, {}).get(q)
             missing = clear < rho
             if faces is not None:
@@ -254,7 +255,8 @@ def optimise_logged(
     if settings.decompose:
         for round_ in range(settings.conflict_rounds):
             dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
-            bad = [p for p in conflicts(mission, dense, eps) if p[0] in free or p[1] in free]
+            margin = eps + 2.0 * mission.export.path_tolerance
+            bad = [p for p in conflicts(mission, dense, margin) if p[0] in free or p[1] in free]
             if not bad:
                 break
             if round_ < settings.sequential_rounds:

@@ -28,13 +28,13 @@ import casadi as ca
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.ir.mission import Mission
+from missionc.ir.mission import Mission, Vec3
 from missionc.ir.trajectory import SolverReport
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.primitives import ENERGY_GAIN, VELOCITY_GAIN
 from missionc.trajectory.requirements import add_requirement_rows
 from missionc.trajectory.terms import Terms
-from missionc.trajectory.windows import DroneWindows
+from missionc.trajectory.windows import BoxWindow, DroneWindows
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -83,6 +83,28 @@ def _box_rows(
                 rows.add(cols, vals, -INF, hi[j] - tight[j], lab)
 
 
+def _hard_box_rows(
+    rows: Rows, lay: Layout, g: int, win: BoxWindow, pinned_to: int, name: str
+) -> None:
+    """lo ≤ p ≤ hi at every dense sample of a hard window after the pinned ones (no ρ)."""
+    idx = np.arange(win.ka * lay.per, win.kb * lay.per + 1)
+    idx = idx[idx > pinned_to]
+    label = f"{win.name} column of `{name}` (sortie {win.sortie})"
+    for j in range(3):
+        lo, hi = win.box.lo[j], win.box.hi[j]
+        if not (math.isfinite(lo) or math.isfinite(hi)) or idx.size == 0:
+            continue
+        cols, vals = lay.sample_rows(g, idx, np.full(idx.size, j))
+        rows.add(cols, vals, lo, hi, label)
+
+
+def _inside_by(lo: Vec3, hi: Vec3, outer_lo: Vec3, outer_hi: Vec3, by: float) -> bool:
+    """True when box [lo, hi] lies inside [outer_lo, outer_hi] shrunk by `by` on every face."""
+    return all(a >= b + by for a, b in zip(lo, outer_lo, strict=True)) and all(
+        a <= b - by for a, b in zip(hi, outer_hi, strict=True)
+    )
+
+
 def _const_box(p: FloatArray, lo: FloatArray, hi: FloatArray) -> float:
     """Inside margin of a fixed point in a box."""
     return float(min(np.min(p - lo), np.min(hi - p)))
@@ -103,6 +125,7 @@ def build_rows(
         a_max, ks = np.asarray(drone.a_max), np.arange(max(w.pinned_until, 0) + 1, n + 1)
         h = T / (per // nlp_stride)
         tight = a_max * h * h / 8.0
+        tol = mission.export.path_tolerance  # room for the autopilot's straight legs
         for j in range(3):
             jj = np.full(ks.size, j)
             pk, pk1 = lay.pcol(g, ks, jj), lay.pcol(g, ks - 1, jj)
@@ -125,9 +148,12 @@ def build_rows(
         covered = np.zeros(n_nlp, dtype=bool)  # NLP samples inside a window box ⊂ workspace
 
         for win in w.windows:
-            idx = np.arange(win.ka * per, win.kb * per + 1, nlp_stride)
             lo, hi = np.asarray(win.box.lo), np.asarray(win.box.hi)
-            if win.box.inside(mission.workspace):
+            if win.hard:
+                _hard_box_rows(rows, lay, g, win, pinned_to, name)
+                continue
+            idx = np.arange(win.ka * per, win.kb * per + 1, nlp_stride)
+            if _inside_by(win.box.lo, win.box.hi, mission.workspace.lo, mission.workspace.hi, tol):
                 covered[idx // nlp_stride] = True
             if idx.size and idx[0] <= pinned_to:
                 rows.rho_ub = min(rows.rho_ub, _const_box(pad, lo, hi))
@@ -140,7 +166,8 @@ def build_rows(
         if ws_mask is not None and ws_mask.any():
             idx_all = np.arange(0, n * per + 1, nlp_stride)
             ws = mission.workspace
-            rows.rho_ub = min(rows.rho_ub, _const_box(pad, np.asarray(ws.lo), np.asarray(ws.hi)))
+            ws_lo, ws_hi = np.asarray(ws.lo) + tol, np.asarray(ws.hi) - tol
+            rows.rho_ub = min(rows.rho_ub, _const_box(pad, ws_lo, ws_hi))
             keep = ws_mask.any(axis=1) & ~covered & (idx_all > pinned_to)
             lab = rows.label_id(f"workspace of `{name}`")
             _box_rows(
@@ -148,8 +175,8 @@ def build_rows(
                 lay,
                 g,
                 idx_all[keep],
-                np.asarray(ws.lo),
-                np.asarray(ws.hi),
+                ws_lo,
+                ws_hi,
                 tight,
                 np.full(int(keep.sum()), lab),
                 ws_mask[keep],
@@ -159,7 +186,7 @@ def build_rows(
             idx = np.flatnonzero(faces >= 0)
             if idx.size and idx[0] <= pinned_to:
                 out = np.concatenate([np.asarray(obs.box.lo) - pad, pad - np.asarray(obs.box.hi)])
-                rows.rho_ub = min(rows.rho_ub, float(out.max()))
+                rows.rho_ub = min(rows.rho_ub, float(out.max()) - tol)
                 idx = idx[idx > pinned_to]
             if idx.size == 0:
                 continue
@@ -169,7 +196,8 @@ def build_rows(
             cols = np.concatenate([cols, np.full((idx.size, 1), lay.rho)], axis=1)
             sign = np.where(side == 0, 1.0, -1.0)  # lo side: p + ρ ≤ lo; hi side: p − ρ ≥ hi
             vals = np.concatenate([vals, sign[:, None]], axis=1)
-            lo, hi = np.asarray(obs.box.lo)[axis], np.asarray(obs.box.hi)[axis]
+            lo = np.asarray(obs.box.lo)[axis] - tol
+            hi = np.asarray(obs.box.hi)[axis] + tol
             lb = np.where(side == 0, -INF, hi)
             ub = np.where(side == 0, lo, INF)
             rows.add(cols, vals, lb, ub, f"clearance of `{name}` from obstacle `{obs.name}`")
@@ -199,7 +227,7 @@ def solve_group(
 
     t0 = time.perf_counter()
     T, n = lay.period, lay.n
-    gamma = mission.safety.separation
+    gamma = mission.safety.separation + 2.0 * mission.export.path_tolerance
     rows = build_rows(mission, lay, windows, terms, nlp_stride)
     a_lin, lbl, ubl, lab = _sparse(rows, lay.nx)
     x = ca.SX.sym("x", lay.nx)

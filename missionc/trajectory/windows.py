@@ -5,13 +5,26 @@ the pad (before the first take-off, or the whole mission for an idle or reserve 
 the box windows "inside box B for every sample between waypoints ka and kb": each visit's
 target during its hold, and the end station from each landing until the next take-off (or
 the horizon after the last sortie: the drone stays home).
+
+The autopilot takes off and lands vertically (`missionc.emit.waypoints`), so each sortie also
+gets hard "column" windows (no ρ): from the take-off until `k_climb` the drone stays within
+`column_half_width` of the take-off spot horizontally, and at `k_climb` it has climbed the
+firmware's minimum take-off climb (`profile_for(export.firmware).min_takeoff_climb`); over the
+last `LAND_FLARE` metres before the landing it stays in the column over the landing spot, and
+it lands at that spot. `k_climb` and the flare's start come from the leg-time estimate of the
+vertical move at the lower of the drone's and the firmware's vertical speeds.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
+from missionc.assign.legs import axis_time, periods
 from missionc.diagnostics import Diagnostic, MissionError
+from missionc.emit.firmware import profile_for
+from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.span import Span
@@ -19,7 +32,9 @@ from missionc.ir.span import Span
 
 @dataclass(frozen=True, slots=True)
 class BoxWindow:
-    """Inside `box` at every sample of waypoint indices [ka, kb]; `kind` target or station."""
+    """Inside `box` at every sample of waypoint indices [ka, kb]; `kind` target, station, home,
+    or column (take-off climb and landing flare). A `hard` window is a constraint of the NLP
+    (at every dense sample, no ρ); the others bound ρ by their inside margins."""
 
     kind: str
     name: str
@@ -28,6 +43,7 @@ class BoxWindow:
     kb: int
     sortie: int
     span: Span | None = None
+    hard: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,6 +110,134 @@ def landing_spot(mission: Mission, drone: Drone, station: str) -> Vec3:
     return best[3]
 
 
+CLIMB_MARGIN = 0.05
+"""m: the column's climb and flare heights are reached with this much to spare (solver noise)."""
+
+
+def column_half_width(mission: Mission) -> float:
+    """Half-width of the take-off and landing columns: a quarter of the path tolerance, so the
+    column's corners (and the landing point, also in it) stay within the tolerance of the spot
+    that the waypoint reduction measures from."""
+    return mission.export.path_tolerance / 4.0
+
+
+def _vertical_periods(mission: Mission, drone: Drone, height: float, speed: float) -> int:
+    """Whole periods to move `height` vertically at most at `speed` (leg-time estimate)."""
+    v = np.array([1.0, 1.0, min(drone.v_max[2], speed)])
+    a = np.asarray(drone.a_max, dtype=np.float64)
+    secs = axis_time(np.array([0.0, 0.0, height]), v, a)
+    return int(periods(float(secs), mission.timing.period))
+
+
+def climb_periods(mission: Mission, drone: Drone) -> int:
+    """Periods the take-off column lasts (the firmware's climb at its take-off speed)."""
+    prof = profile_for(mission.export.firmware)
+    return _vertical_periods(mission, drone, climb_height(mission), prof.takeoff_speed)
+
+
+def flare_periods(mission: Mission, drone: Drone) -> int:
+    """Periods the landing column lasts (`LAND_FLARE` at the firmware's landing speed)."""
+    prof = profile_for(mission.export.firmware)
+    return _vertical_periods(mission, drone, LAND_FLARE + CLIMB_MARGIN, prof.descent[1])
+
+
+def _column(mission: Mission, spot: Vec3, z_lo: float, z_hi: float) -> Box:
+    w = column_half_width(mission)
+    return Box((spot[0] - w, spot[1] - w, z_lo), (spot[0] + w, spot[1] + w, z_hi))
+
+
+def climb_height(mission: Mission) -> float:
+    """Height above the take-off spot the column leads to (the firmware's minimum climb)."""
+    return profile_for(mission.export.firmware).min_takeoff_climb + CLIMB_MARGIN
+
+
+def _sortie_columns(
+    mission: Mission,
+    drone: Drone,
+    s: Sortie,
+    k_to: int,
+    k_first: int,
+    k_last: int,
+    start: Vec3,
+    spot: Vec3,
+) -> tuple[list[BoxWindow], int, int]:
+    """Hard column windows of one sortie taking off at `start` and landing at `spot`, and the
+    waypoints `k_climb` (climbed) and `k_flare` (start of the vertical landing flare)."""
+    T = mission.timing.period
+    ws = mission.workspace
+    climb = climb_height(mission)
+    k_land = index(s.land, T)
+    k_climb = min(k_to + climb_periods(mission, drone), k_first - 1)
+    flare = LAND_FLARE + CLIMB_MARGIN
+    w = column_half_width(mission)
+    k_flare = max(k_land - flare_periods(mission, drone), k_last + 1)
+    out: list[BoxWindow] = []
+    if k_climb > k_to:
+        top = start[2] + climb
+        out.append(
+            BoxWindow(
+                "column",
+                "take-off",
+                _column(mission, start, ws.lo[2], ws.hi[2]),
+                k_to,
+                k_climb,
+                s.index,
+                drone.span,
+                True,
+            )
+        )
+        out.append(
+            BoxWindow(
+                "column",
+                "take-off climb",
+                _column(mission, start, top, ws.hi[2]),
+                k_climb,
+                k_climb,
+                s.index,
+                drone.span,
+                True,
+            )
+        )
+    if k_flare < k_land:
+        out.append(
+            BoxWindow(
+                "column",
+                "landing flare",
+                _column(mission, spot, spot[2] + w + flare, ws.hi[2]),
+                k_flare,
+                k_flare,
+                s.index,
+                drone.span,
+                True,
+            )
+        )
+        out.append(
+            BoxWindow(
+                "column",
+                "landing",
+                _column(mission, spot, ws.lo[2], ws.hi[2]),
+                k_flare,
+                k_land,
+                s.index,
+                drone.span,
+                True,
+            )
+        )
+        out.append(
+            BoxWindow(
+                "column",
+                "touch-down",
+                _column(mission, spot, ws.lo[2], spot[2] + w),
+                k_land,
+                k_land,
+                s.index,
+                drone.span,
+                True,
+            )
+        )
+    return out, (k_climb if k_climb > k_to else k_to), (k_flare if k_flare < k_land else k_land)
+
+
 def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
     """The windows, legs and guess anchors of one drone (idle when the plan has no sortie)."""
     T = mission.timing.period
@@ -109,14 +253,29 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
     here = drone.pad
     for i, s in enumerate(sorties):
         k_here = index(s.takeoff, T)
+        spot = landing_spot(mission, drone, s.end_station)
+        k_land = index(s.land, T)
+        k_first = index(s.visits[0].start, T) if s.visits else k_land
+        k_last = index(s.visits[-1].end, T) if s.visits else k_here
+        cols, k_climb, k_flare = _sortie_columns(
+            mission, drone, s, k_here, k_first, k_last, here, spot
+        )
+        windows.extend(cols)
+        if k_climb > k_here:
+            top = (here[0], here[1], here[2] + climb_height(mission) + CLIMB_MARGIN)
+            legs.append(Leg(here, top, k_here, k_climb, s.index))
+            here, k_here = top, k_climb
         for v in s.visits:
             target = mission.target(v.target)
             ka, kb = index(v.start, T), index(v.end, T)
             windows.append(BoxWindow("target", v.target, target.box, ka, kb, s.index, target.span))
             legs.append(Leg(here, target.box.center, k_here, ka, s.index))
             here, k_here = target.box.center, kb
-        spot = landing_spot(mission, drone, s.end_station)
-        k_land = index(s.land, T)
+        if k_flare < k_land:
+            w = column_half_width(mission)
+            flare: Vec3 = (spot[0], spot[1], spot[2] + w + LAND_FLARE + 3 * CLIMB_MARGIN)
+            legs.append(Leg(here, flare, k_here, k_flare, s.index))
+            here, k_here = flare, k_flare
         legs.append(Leg(here, spot, k_here, k_land, s.index))
         k_next = index(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
         station = mission.station(s.end_station)

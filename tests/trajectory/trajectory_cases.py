@@ -13,7 +13,7 @@ from missionc.assign.legs import axis_time, detour
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.trajectory.guess import obstacle_set
-from missionc.trajectory.windows import landing_spot
+from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
 
 
 def simple_plan(
@@ -36,6 +36,7 @@ def simple_plan(
         sorties = []
         for i, (s0, targets, s1) in enumerate(routes[name]):
             takeoff = t
+            t += climb_periods(mission, drone) * T  # the vertical take-off column
             visits = []
             length = 0.0
             for tg in targets:
@@ -51,7 +52,7 @@ def simple_plan(
             spot = np.asarray(landing_spot(mission, drone, s1))
             pts = np.stack(detour(here, spot, obs))
             secs = float(np.sum(axis_time(np.diff(pts, axis=0), vmax, amax)))
-            t += (math.ceil(secs / T - 1e-9) + slack) * T
+            t += (math.ceil(secs / T - 1e-9) + slack + flare_periods(mission, drone)) * T
             land = t
             refill = land + math.ceil(mission.timing.t_refill / T - 1e-9) * T
             sorties.append(Sortie(name, i, s0, s1, takeoff, land, refill, tuple(visits), length))
