@@ -116,7 +116,10 @@ def _cut_failed(
             land = flying.land  # already on its way home: nothing changes in this sortie
         else:
             secs = _leg_seconds(mission, st.drone, here, spot)
-            land = ceil_period(t_pin + secs, timing.period) + 2 * timing.period
+            # time to stop first (the leg time is from rest), and six periods of slack
+            a_max = mission.drone(st.drone).a_max
+            stop = max(abs(v) / a for v, a in zip(st.velocity, a_max, strict=True))
+            land = ceil_period(t_pin + secs + 2 * stop, timing.period) + 6 * timing.period
             land = max(land, ceil_period(t, timing.period))
         cut = dataclasses.replace(flying, end_station=end, visits=done, land=land, refill_end=land)
         if land != flying.land or len(done) != len(flying.visits) or end != flying.end_station:

@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+from collections.abc import Collection
 from dataclasses import dataclass
 
 from missionc.diagnostics import Diagnostic, MissionError
@@ -67,6 +68,8 @@ class ReplanResult:
     applied: Applied
     reassignment: Reassignment
     seconds: dict[str, float]
+    lost: tuple[str, ...] = ()
+    """Drones lost so far (this event's and the `unavailable` ones given to `replan`)."""
 
     def summary(self) -> str:
         """A few lines for the terminal: the event, what changed, the new verdict."""
@@ -147,19 +150,27 @@ def absorb(
     partial: bool = True,
     wide: bool = True,
     first_fit: bool = False,
+    unavailable: Collection[str] = (),
 ) -> tuple[Applied, Reassignment]:
     """Reassign the left-over targets: first with every other drone's plan kept (new sorties
     after its last landing); when that cannot place them all, with every sortie that takes
     off at or after the event pooled too (`repool`). With `partial`, an incomplete answer
     holds the best partial plan found (fewest targets unplaced). Without `wide`, only the
-    first step is tried; `first_fit` is passed to `reassign`."""
+    first step is tried; `first_fit` is passed to `reassign`. Drones in `unavailable` (lost
+    in an earlier event) take no work."""
+
+    def usable(a: Applied) -> Applied:
+        keep = tuple(c for c in a.candidates if c.drone not in unavailable)
+        return a if keep == a.candidates else dataclasses.replace(a, candidates=keep)
+
     delay = mission.timing.t_refill if reserve_delay is None else reserve_delay
+    applied = usable(applied)
     new = reassign(
         mission, applied.targets, applied.candidates, time_limit=time_limit, partial=False
     )
     if new.complete:
         return applied, new
-    pooled = repool(mission, trajectory, applied, delay) if wide else applied
+    pooled = usable(repool(mission, trajectory, applied, delay)) if wide else applied
     broad: Reassignment | None = None
     if pooled is not applied:
         broad = reassign(
@@ -265,9 +276,12 @@ def replan(
     assign_time_limit: float = 10.0,
     settings: TrajectorySettings | None = None,
     verify: bool = True,
+    unavailable: Collection[str] = (),
 ) -> ReplanResult:
     """The replanned, verified build after `event` (see the module docstring).
-    `reserve_delay` (s, default T_rs): launch delay of a drone waiting on the ground."""
+    `reserve_delay` (s, default T_rs): launch delay of a drone waiting on the ground;
+    `unavailable`: drones that take no new work (to replan a replanned build, pass the
+    drones lost before: `ReplanResult.lost`)."""
     from missionc.trajectory.prefix import optimise_with_prefix
     from missionc.verify import require_verified
 
@@ -275,7 +289,12 @@ def replan(
     t0 = time.perf_counter()
     applied = apply_event(mission, plan, trajectory, event, reserve_delay=reserve_delay)
     applied, new = absorb(
-        mission, trajectory, applied, reserve_delay=reserve_delay, time_limit=assign_time_limit
+        mission,
+        trajectory,
+        applied,
+        reserve_delay=reserve_delay,
+        time_limit=assign_time_limit,
+        unavailable=unavailable,
     )
     secs["assign"] = time.perf_counter() - t0
     if not new.complete:
@@ -321,4 +340,17 @@ def replan(
         unchanged=tuple(d.name for d in m2.drones if d.name not in changed),
     )
     secs["total"] = time.perf_counter() - t0
-    return ReplanResult(event, applied.time, m2, plan2, traj2, verdict, diff, applied, new, secs)
+    lost = set(unavailable) | ({applied.failed} if applied.failed else set())
+    return ReplanResult(
+        event,
+        applied.time,
+        m2,
+        plan2,
+        traj2,
+        verdict,
+        diff,
+        applied,
+        new,
+        secs,
+        tuple(sorted(lost)),
+    )

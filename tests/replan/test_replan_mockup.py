@@ -198,3 +198,20 @@ def test_summary_names_the_moves() -> None:
     r = lost_after_first_sortie()
     text = r.summary()
     assert "d1->d3" in text and "verified" in text and r.event.name in text
+
+
+def test_replan_of_a_replan_keeps_the_lost_drone_out() -> None:
+    m, _, _ = built()
+    r = lost_after_first_sortie()
+    assert r.lost == ("d1",)
+    s = r.plan.drone_plan("d2").sorties[1]
+    with pytest.raises(MissionError) as err:  # only d3 is left and it is busy until 105 s
+        replan(
+            r.mission,
+            r.plan,
+            r.trajectory,
+            parse_event(f"d2 fails at {s.takeoff + 1:g}", m),
+            unavailable=r.lost,
+        )
+    d = err.value.diagnostics[0]
+    assert d.code == "MC601" and "d1" not in " ".join(d.notes)
