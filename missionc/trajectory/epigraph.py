@@ -33,8 +33,13 @@ from missionc.ir.trajectory import SolverReport
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.primitives import ENERGY_GAIN, VELOCITY_GAIN
 from missionc.trajectory.requirements import add_requirement_rows
-from missionc.trajectory.terms import Terms
-from missionc.trajectory.windows import BoxWindow, DroneWindows
+from missionc.trajectory.terms import Terms, face_margins
+from missionc.trajectory.windows import (
+    BoxWindow,
+    DroneWindows,
+    fixed_waypoints,
+    parked_samples,
+)
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -84,11 +89,18 @@ def _box_rows(
 
 
 def _hard_box_rows(
-    rows: Rows, lay: Layout, g: int, win: BoxWindow, pinned_to: int, name: str
+    rows: Rows,
+    lay: Layout,
+    g: int,
+    win: BoxWindow,
+    pinned_to: int,
+    still: NDArray[np.bool_],
+    name: str,
 ) -> None:
-    """lo ≤ p ≤ hi at every dense sample of a hard window after the pinned ones (no ρ)."""
+    """lo ≤ p ≤ hi at every dense sample of a hard window after the pinned ones and off the
+    parked ones (no ρ)."""
     idx = np.arange(win.ka * lay.per, win.kb * lay.per + 1)
-    idx = idx[idx > pinned_to]
+    idx = idx[(idx > pinned_to) & ~still[idx]]
     label = f"{win.name} column of `{name}` (sortie {win.sortie})"
     for j in range(3):
         lo, hi = win.box.lo[j], win.box.hi[j]
@@ -106,7 +118,7 @@ def _inside_by(lo: Vec3, hi: Vec3, outer_lo: Vec3, outer_hi: Vec3, by: float) ->
 
 
 def _const_box(p: FloatArray, lo: FloatArray, hi: FloatArray) -> float:
-    """Inside margin of a fixed point in a box."""
+    """Inside margin of fixed points (one [3] or several [M, 3]) in a box (the smallest)."""
     return float(min(np.min(p - lo), np.min(hi - p)))
 
 
@@ -123,6 +135,9 @@ def build_rows(
     for g, name in enumerate(lay.drones):
         drone, w = mission.drone(name), windows[name]
         a_max, ks = np.asarray(drone.a_max), np.arange(max(w.pinned_until, 0) + 1, n + 1)
+        fixed = fixed_waypoints(w, n)
+        ks = ks[~(fixed[ks] & fixed[ks - 1])]  # a segment between two parked waypoints is fixed
+        still, still_pos = parked_samples(w, n, per)
         h = T / (per // nlp_stride)
         tight = a_max * h * h / 8.0
         tol = mission.export.path_tolerance  # room for the autopilot's straight legs
@@ -150,7 +165,7 @@ def build_rows(
         for win in w.windows:
             lo, hi = np.asarray(win.box.lo), np.asarray(win.box.hi)
             if win.hard:
-                _hard_box_rows(rows, lay, g, win, pinned_to, name)
+                _hard_box_rows(rows, lay, g, win, pinned_to, still, name)
                 continue
             idx = np.arange(win.ka * per, win.kb * per + 1, nlp_stride)
             if _inside_by(win.box.lo, win.box.hi, mission.workspace.lo, mission.workspace.hi, tol):
@@ -158,6 +173,9 @@ def build_rows(
             if idx.size and idx[0] <= pinned_to:
                 rows.rho_ub = min(rows.rho_ub, _const_box(pad, lo, hi))
                 idx = idx[idx > pinned_to]
+            if still[idx].any():  # parked samples: constant margins
+                rows.rho_ub = min(rows.rho_ub, _const_box(still_pos[idx[still[idx]]], lo, hi))
+                idx = idx[~still[idx]]
             label = f"{win.kind} `{win.name}` held by `{name}` (sortie {win.sortie}) over " + (
                 f"[{win.ka * T:g}, {win.kb * T:g}] s"
             )
@@ -169,6 +187,12 @@ def build_rows(
             ws_lo, ws_hi = np.asarray(ws.lo) + tol, np.asarray(ws.hi) - tol
             rows.rho_ub = min(rows.rho_ub, _const_box(pad, ws_lo, ws_hi))
             keep = ws_mask.any(axis=1) & ~covered & (idx_all > pinned_to)
+            parked_ws = keep & still[idx_all]
+            if parked_ws.any():
+                rows.rho_ub = min(
+                    rows.rho_ub, _const_box(still_pos[idx_all[parked_ws]], ws_lo, ws_hi)
+                )
+                keep &= ~still[idx_all]
             lab = rows.label_id(f"workspace of `{name}`")
             _box_rows(
                 rows,
@@ -188,6 +212,11 @@ def build_rows(
                 out = np.concatenate([np.asarray(obs.box.lo) - pad, pad - np.asarray(obs.box.hi)])
                 rows.rho_ub = min(rows.rho_ub, float(out.max()) - tol)
                 idx = idx[idx > pinned_to]
+            if still[idx].any():
+                q_pos = still_pos[idx[still[idx]]]
+                out_m = face_margins(q_pos, obs.box).max(axis=1)
+                rows.rho_ub = min(rows.rho_ub, float(out_m.min()) - tol)
+                idx = idx[~still[idx]]
             if idx.size == 0:
                 continue
             f = faces[idx]
@@ -236,8 +265,19 @@ def solve_group(
     sep_labels: list[str] = []
     sep_sizes: list[int] = []
     col = {d: i for i, d in enumerate(lay.drones)}
+    parked = {d: parked_samples(windows[d], n, lay.per) for d in lay.drones}
+    sep_ub = INF
     for (a, b), mask in sorted(terms.pairs.items()):
         idx = np.flatnonzero(mask)
+        # both drones still (a parked, b parked or held constant): a constant distance
+        pa, pa_pos = parked[a]
+        pb, pb_pos = parked[b] if b in col else (np.ones_like(pa), constant[b])
+        both = pa[idx] & pb[idx]
+        if both.any():
+            i_c = idx[both]
+            gap = np.linalg.norm(pa_pos[i_c] - pb_pos[i_c], axis=1).min()
+            sep_ub = min(sep_ub, float(gap) - gamma)
+            idx = idx[~both]
         if idx.size == 0:
             continue
         diffs = []
@@ -286,6 +326,16 @@ def solve_group(
         else:
             lbx[pc] = ubx[pc] = x0[pc] = np.asarray(win.prefix[0])[: k_pin + 1]
             lbx[vc] = ubx[vc] = x0[vc] = np.asarray(win.prefix[1])[: k_pin + 1]
+        for hold in win.windows:  # the autopilot hovers still at a target: zero velocity at
+            if hold.kind == "target":  # the hold's waypoints makes the primitives stand still
+                kq = np.arange(max(hold.ka, k_pin + 1), hold.kb + 1)[:, None]
+                vq = lay.vcol(g, kq, np.arange(3)[None, :])
+                lbx[vq] = ubx[vq] = 0.0
+        for ka, kb, spot in win.parked:  # on the ground between sorties and after the last
+            kq = np.arange(ka, kb + 1)[:, None]
+            pq, vq = lay.pcol(g, kq, np.arange(3)[None, :]), lay.vcol(g, kq, np.arange(3)[None, :])
+            lbx[pq] = ubx[pq] = x0[pq] = np.asarray(spot)[None, :]
+            lbx[vq] = ubx[vq] = x0[vq] = 0.0
         ks = np.repeat(np.arange(k_pin + 1, n + 1), 3)
         js = np.tile(np.arange(3), n - k_pin)
         m = ks.size
@@ -295,7 +345,7 @@ def solve_group(
         d_vals += [np.ones(m), -np.ones(m), np.full(m, -T)]
         n_d += m
     x0 = np.clip(x0, lbx, ubx)
-    lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, min(RHO_CAP, rows.rho_ub)
+    lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, min(RHO_CAP, rows.rho_ub, sep_ub)
     d_mat = ca.DM.triplet(
         np.concatenate(d_rows).tolist() if d_rows else [],
         np.concatenate(d_cols).tolist() if d_cols else [],

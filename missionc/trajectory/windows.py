@@ -20,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from missionc.assign.legs import axis_time, periods
 from missionc.diagnostics import Diagnostic, MissionError
@@ -28,6 +29,8 @@ from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.span import Span
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,6 +73,9 @@ class DroneWindows:
     """Optional pinned prefix (positions, velocities of waypoints 0..pinned_until): when set,
     those waypoints are fixed to it instead of the pad (a replan keeps the past; `pad` is
     then the prefix's last position)."""
+    parked: tuple[tuple[int, int, Vec3], ...] = ()
+    """Waypoint ranges [ka, kb] fixed at a point with zero velocity: on the ground at the
+    landing spot from each landing to the next take-off (or the horizon after the last)."""
 
     @property
     def idle(self) -> bool:
@@ -301,9 +307,38 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
                 )
             ]
         )
+    parked: list[tuple[int, int, Vec3]] = []
+    for i, s in enumerate(sorties):
+        k_next = index(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
+        parked.append((index(s.land, T), k_next, landing_spot(mission, drone, s.end_station)))
     return DroneWindows(
-        drone.name, drone.pad, index(sorties[0].takeoff, T), tuple(windows), tuple(legs)
+        drone.name,
+        drone.pad,
+        index(sorties[0].takeoff, T),
+        tuple(windows),
+        tuple(legs),
+        parked=tuple(parked),
     )
+
+
+def fixed_waypoints(w: DroneWindows, n: int) -> NDArray[np.bool_]:
+    """[n+1]: True at the parked waypoints of `w` (the pinned start is not included)."""
+    out = np.zeros(n + 1, dtype=bool)
+    for ka, kb, _p in w.parked:
+        out[ka : kb + 1] = True
+    return out
+
+
+def parked_samples(w: DroneWindows, n: int, per: int) -> tuple[NDArray[np.bool_], FloatArray]:
+    """Dense samples that sit still on a parked point: mask [n·per+1] and positions [.., 3]
+    (NaN elsewhere). A sample between two waypoints is parked when both ends are (the same
+    range: the primitive between two rests at one point stays there)."""
+    mask = np.zeros(n * per + 1, dtype=bool)
+    pos = np.full((n * per + 1, 3), np.nan)
+    for ka, kb, p in w.parked:
+        mask[ka * per : kb * per + 1] = True
+        pos[ka * per : kb * per + 1] = np.asarray(p)[None, :]
+    return mask, pos
 
 
 def all_windows(mission: Mission, plan: Plan) -> dict[str, DroneWindows]:
