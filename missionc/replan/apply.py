@@ -36,7 +36,7 @@ from missionc.ir.trajectory import Trajectory
 from missionc.replan.reassign import Candidate
 from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
 from missionc.trajectory.guess import obstacle_set
-from missionc.trajectory.windows import landing_spot
+from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
 
 LANDING_SITE_HALF = 0.5
 """Half width (m) of the landing site box of a LAND_HERE failure."""
@@ -116,10 +116,17 @@ def _cut_failed(
             land = flying.land  # already on its way home: nothing changes in this sortie
         else:
             secs = _leg_seconds(mission, st.drone, here, spot)
-            # time to stop first (the leg time is from rest), and six periods of slack
+            # time to stop first (the leg time is from rest), and four periods of slack
             a_max = mission.drone(st.drone).a_max
             stop = max(abs(v) / a for v, a in zip(st.velocity, a_max, strict=True))
-            land = ceil_period(t_pin + secs + 2 * stop, timing.period) + 6 * timing.period
+            # the vertical landing flare (and a take-off climb in progress) at firmware speeds
+            drone = mission.drone(st.drone)
+            vertical = (flare_periods(mission, drone) + climb_periods(mission, drone)) * (
+                timing.period
+            )
+            land = ceil_period(t_pin + secs + 2 * stop + vertical, timing.period) + 4 * (
+                timing.period
+            )
             land = max(land, ceil_period(t, timing.period))
         cut = dataclasses.replace(flying, end_station=end, visits=done, land=land, refill_end=land)
         if land != flying.land or len(done) != len(flying.visits) or end != flying.end_station:

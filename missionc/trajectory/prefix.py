@@ -23,7 +23,13 @@ from numpy.typing import NDArray
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
-from missionc.trajectory.coupling import TrajectorySettings, _dense, _drone_ir, solve_refined
+from missionc.trajectory.coupling import (
+    TrajectorySettings,
+    _dense,
+    _drone_ir,
+    conflicts,
+    solve_refined,
+)
 from missionc.trajectory.epigraph import GroupSolution
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.primitives import VELOCITY_GAIN
@@ -83,10 +89,28 @@ def _solve(
         p0, v0 = base[d]
         clipped[d] = clip_windows(windows[d], p0, v0, pins[d])
         start[d] = _guess(mission, clipped[d], p0, v0, pins[d])
-    constant = {d: _dense(mission, *base[d]) for d in sorted(base) if d not in pins}
     state = {d: base[d] for d in base}
     if not group:
         return None, state
+    eps = mission.safety.epsilon
+    if len(group) > 1:
+        # one drone at a time against the others (the re-solved ones as solved so far, or
+        # their guess along the new plan)
+        state.update(start)
+        sols: list[GroupSolution] = []
+        for d in group:
+            constant = {o: _dense(mission, *state[o]) for o in sorted(state) if o != d}
+            sol = solve_refined(mission, clipped, (d,), {d: start[d]}, constant, settings)
+            state[d] = (sol.positions[d], sol.velocities[d])
+            sols.append(sol)
+        worst = min(sols, key=lambda x: (x.report.success, x.rho))  # a failure first
+        dense = {o: _dense(mission, *state[o]) for o in sorted(state)}
+        clash = [p for p in conflicts(mission, dense, eps) if p[0] in pins or p[1] in pins]
+        if not clash and worst.report.success and worst.rho >= eps:
+            return worst, state
+        start = {d: state[d] for d in group}
+        state.update({d: base[d] for d in group})
+    constant = {d: _dense(mission, *base[d]) for d in sorted(base) if d not in pins}
     sol = solve_refined(mission, clipped, group, start, constant, settings)
     state.update({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol, state
@@ -102,7 +126,8 @@ def optimise_with_prefix(
     settings: TrajectorySettings | None = None,
 ) -> Trajectory:
     """Re-solve the drones of `pins` (drone → last kept waypoint index) after their pins,
-    jointly, against the others held at `base`; when that misses ε and `fallback_pin` is
+    one at a time, then jointly if they miss ε or conflict, against the others held at
+    `base`; when that misses ε and `fallback_pin` is
     given, re-solve every drone of `fallback_pin` jointly instead. The result is returned
     whatever its robustness: the caller verifies it."""
     settings = settings or TrajectorySettings()
