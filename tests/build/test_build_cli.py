@@ -15,8 +15,13 @@ def _files(folder: Path) -> dict[str, bytes]:
 
 def test_build_writes_every_artefact(mockup_build: Path) -> None:
     files = _files(mockup_build)
-    assert {"manifest.json", "build_results.json", "trajectory.mcap", "ir/plan.json",
-            "ir/stl.txt"} <= set(files)
+    assert {
+        "manifest.json",
+        "build_results.json",
+        "trajectory.mcap",
+        "ir/plan.json",
+        "ir/stl.txt",
+    } <= set(files)
     manifest = json.loads(files["manifest.json"])
     assert manifest["verification"]["satisfied"] is True
     assert manifest["verification"]["robustness"] >= manifest["verification"]["epsilon"]
@@ -27,8 +32,9 @@ def test_build_writes_every_artefact(mockup_build: Path) -> None:
     assert not any(p.name.endswith(".tmp") for p in mockup_build.parent.iterdir())
 
 
-def test_second_build_in_another_process_is_byte_identical(mockup_build: Path,
-                                                            tmp_path: Path) -> None:
+def test_second_build_in_another_process_is_byte_identical(
+    mockup_build: Path, tmp_path: Path
+) -> None:
     r = run_cli("build", str(MOCKUP), "-o", str(tmp_path), "--emit-ir", "plan,stl")
     assert r.returncode == 0, r.stderr
     a, b = _files(mockup_build), _files(tmp_path / "paper_mockup")
@@ -51,14 +57,14 @@ def test_check_detects_stale_artefacts(mockup_build: Path, tmp_path: Path) -> No
     assert "changed  manifest.json" in r.stdout and "extra    extra.txt" in r.stdout
 
 
-def test_failed_build_leaves_previous_output_untouched(mockup_build: Path,
-                                                       tmp_path: Path) -> None:
+def test_failed_build_leaves_previous_output_untouched(mockup_build: Path, tmp_path: Path) -> None:
     out = tmp_path / "out"
     shutil.copytree(mockup_build, out / "paper_mockup")
     before = _files(out / "paper_mockup")
     # the same mission with a waypoint tolerance so loose that straight legs cut the wire
-    text = MOCKUP.read_text().replace("cruise_speed: 1.5 m/s}",
-                                      "cruise_speed: 1.5 m/s, path_tolerance: 50}")
+    text = MOCKUP.read_text().replace(
+        "cruise_speed: 1.5 m/s}", "cruise_speed: 1.5 m/s, path_tolerance: 50}"
+    )
     assert "path_tolerance: 50" in text
     broken = tmp_path / "paper_mockup.yaml"
     broken.write_text(text)
