@@ -33,7 +33,7 @@ from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
 from missionc.trajectory.primitives import sample_arrays, samples_per_period
 from missionc.trajectory.terms import Nearness, Terms, face_margins, update_terms
-from missionc.trajectory.windows import DroneWindows, all_windows, n_periods
+from missionc.trajectory.windows import DroneWindows, all_windows, n_periods, parked_samples
 from missionc.verify.safety import closest_approach
 
 FloatArray = NDArray[np.float64]
@@ -180,6 +180,37 @@ def conflicts(
     return out
 
 
+def _mover(
+    mission: Mission,
+    windows: Mapping[str, DroneWindows],
+    dense: Mapping[str, FloatArray],
+    a: str,
+    b: str,
+    margin: float,
+    free: tuple[str, ...],
+) -> str:
+    """The drone of a conflicting pair to re-solve alone: the later name, unless it is parked
+    (fixed on the ground) somewhere the pair comes too close and the other is not — moving
+    it could not resolve that part of the conflict."""
+    t = mission.timing
+    per = samples_per_period(t.period, t.sample_period)
+    n = n_periods(mission)
+    r = dense[a] - dense[b]
+    dist, _ = closest_approach(r[:-1], r[1:])
+    close = dist < mission.safety.separation + margin
+
+    def parked(d: str) -> NDArray[np.bool_]:
+        still, _pos = parked_samples(windows[d], n, per)
+        return still[:-1] & still[1:]
+
+    if b not in free:
+        return a
+    pa, pb = parked(a), parked(b)
+    if a in free and np.any(close & pb & ~pa) and not np.any(close & pa & ~pb):
+        return a
+    return b
+
+
 def _components(pairs: list[tuple[str, str]]) -> list[tuple[str, ...]]:
     parent: dict[str, str] = {}
 
@@ -263,7 +294,7 @@ def optimise_logged(
                 # re-solve one drone of each pair (the later name) against the others held
                 # constant: single-drone NLPs, much cheaper than a joint one
                 groups_now: list[tuple[str, ...]] = sorted(
-                    {(b if b in free else a,) for a, b in bad}
+                    {(_mover(mission, windows, dense, a, b, margin, free),) for a, b in bad}
                 )
             else:
                 groups_now = [tuple(d for d in g if d in free) for g in _components(bad)]
