@@ -9,6 +9,7 @@ import dataclasses
 import json
 import platform
 import sys
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib import metadata
@@ -17,7 +18,7 @@ from pathlib import Path
 import click
 
 from missionc import __version__
-from missionc.diagnostics import Diagnostic
+from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.dump import dump_ir
 from missionc.ir.mission import Mission
 from missionc.ir.verdict import Verdict
@@ -79,6 +80,42 @@ class BuildResult:
     verdict: Verdict | None
     timings: dict[str, float]
     stale: tuple[str, ...] = ()
+    replans: tuple[str, ...] = ()
+    """One line per event of the mission file: what its replan did, or why it failed."""
+    warnings: tuple[Diagnostic, ...] = ()
+    contingencies: str | None = None
+
+
+def _event_replans(
+    state: BuildState, ctx: BuildContext
+) -> tuple[dict[str, bytes], list[str], list[Diagnostic]]:
+    """Replan builds for the events of the mission file, under replan/<event>/. A replan that
+    fails is a warning with its diagnostics: the nominal build stands on its own."""
+    from missionc.diagnostics import Severity
+    from missionc.replan import replan_files, replan_folder
+
+    assert state.mission and state.plan and state.trajectory
+    files: dict[str, bytes] = {}
+    lines: list[str] = []
+    warnings: list[Diagnostic] = []
+    start = time.perf_counter()
+    for event in state.mission.events:
+        ctx.progress(f"replan {event.name}")
+        try:
+            result, out = replan_files(
+                state.mission, state.plan, state.trajectory, event, tool_version=__version__
+            )
+        except MissionError as exc:
+            lines.append(f"event {event.name}: cannot replan ({exc.diagnostics[0].code})")
+            warnings.extend(
+                dataclasses.replace(d, severity=Severity.WARNING) for d in exc.diagnostics
+            )
+            continue
+        folder = replan_folder(event)
+        files.update({f"{folder}/{rel}": data for rel, data in out.items()})
+        lines.append(f"event {event.name}: {result.summary()}")
+    ctx.timings["replan"] = time.perf_counter() - start
+    return files, lines, warnings
 
 
 def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
@@ -127,16 +164,36 @@ def build(
     emit: Sequence[str] = (),
     check_only: bool = False,
     progress: Callable[[str], None] | None = None,
+    events: bool = True,
+    contingencies: bool = False,
 ) -> BuildResult:
-    """Build one mission into `out_dir/<mission>/` (or, with `check_only`, compare only)."""
+    """Build one mission into `out_dir/<mission>/` (or, with `check_only`, compare only):
+    the stages, then a replan build per event of the mission file (`events`) and, with
+    `contingencies`, the table of drone losses the fleet can absorb."""
     ctx = BuildContext(options or BuildOptions(), progress or (lambda _m: None))
     state = run(path, ctx)
     assert state.mission is not None
     files = dict(state.artefacts or {})
     files.update(_ir_files(state, emit))
+    replans: list[str] = []
+    warnings: list[Diagnostic] = []
+    if events and state.mission.events:
+        extra, replans, warnings = _event_replans(state, ctx)
+        files.update(extra)
+    table_text = None
+    if contingencies:
+        from missionc.emit.canonical import canonical_json
+        from missionc.replan import contingencies as contingency_table
+
+        assert state.plan and state.trajectory
+        start = time.perf_counter()
+        table = contingency_table(state.mission, state.plan, state.trajectory)
+        ctx.timings["contingencies"] = time.perf_counter() - start
+        table_text = table.text()
+        files["contingencies.json"] = canonical_json(table.to_json(), indent=2)
     results = {
         "mission": state.mission.name,
-        "source": str(path),
+        "source": str(Path(path).resolve()),
         "timings_s": {k: round(v, 3) for k, v in ctx.timings.items()},
         "versions": _versions(),
         "host": {
@@ -147,13 +204,34 @@ def build(
     }
     files["build_results.json"] = (json.dumps(results, indent=2, sort_keys=True) + "\n").encode()
     folder = Path(out_dir) / state.mission.name
+    stale: tuple[str, ...] = ()
     if check_only:
-        return BuildResult(
-            state.mission.name,
-            folder,
-            state.verdict,
-            ctx.timings,
-            tuple(differences(folder, files)),
-        )
-    write_atomically(folder, files)
-    return BuildResult(state.mission.name, folder, state.verdict, ctx.timings)
+        stale = tuple(differences(folder, files))
+    else:
+        write_atomically(folder, files)
+    return BuildResult(
+        state.mission.name,
+        folder,
+        state.verdict,
+        ctx.timings,
+        stale,
+        tuple(replans),
+        tuple(warnings),
+        table_text,
+    )
+
+
+def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path, str]]:
+    """Replan a finished build after each event: a verified build of its own written into
+    `build_dir/replan/<event>/`. Returns (folder, summary) per event."""
+    from missionc.replan import load_build, parse_event, replan_files, replan_folder
+
+    mission, plan, trajectory = load_build(build_dir)
+    out = []
+    for text in event_texts:
+        event = parse_event(text, mission)
+        result, files = replan_files(mission, plan, trajectory, event, tool_version=__version__)
+        folder = Path(build_dir) / replan_folder(event)
+        write_atomically(folder, files)
+        out.append((folder, result.summary()))
+    return out

@@ -143,11 +143,19 @@ def _progress_printer(name: str) -> Callable[[str], None]:
     return lambda stage: click.echo(f"  {name}: {stage}...", err=True)
 
 
-def _build_one(args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool]) -> api.BuildResult:
-    path, out, options, emit, check_only, show = args
+def _build_one(
+    args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool, bool],
+) -> api.BuildResult:
+    path, out, options, emit, check_only, show, contingencies = args
     progress = _progress_printer(Path(path).stem) if show else None
     return api.build(
-        path, out, options=options, emit=emit, check_only=check_only, progress=progress
+        path,
+        out,
+        options=options,
+        emit=emit,
+        check_only=check_only,
+        progress=progress,
+        contingencies=contingencies,
     )
 
 
@@ -185,6 +193,11 @@ def _build_one(args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool])
 )
 @assign_options
 @click.option(
+    "--contingencies",
+    is_flag=True,
+    help="Also tabulate, for every drone and sortie boundary, whether the fleet absorbs its loss.",
+)
+@click.option(
     "--formulation",
     type=click.Choice([f.value for f in Formulation]),
     default=None,
@@ -200,6 +213,7 @@ def build(
     time_limit: float | None,
     gap: float | None,
     formulation: str | None,
+    contingencies: bool,
     fmt: str,
 ) -> None:
     """Build mission FILES into verified autopilot missions, an MCAP log and a manifest."""
@@ -207,7 +221,7 @@ def build(
     options = BuildOptions(time_limit, gap, Formulation(formulation) if formulation else None)
 
     def body() -> int:
-        jobs_args = [(f, out, options, emit, check_only, jobs == 1) for f in files]
+        jobs_args = [(f, out, options, emit, check_only, jobs == 1, contingencies) for f in files]
         results: list[api.BuildResult] = []
         errors: list[Diagnostic] = []
         if jobs == 1 or len(files) == 1:
@@ -248,6 +262,12 @@ def build(
                     click.echo(f"{r.mission}: artefacts in {r.folder} are up to date")
             else:
                 click.echo(f"{r.mission}: {verdict}; artefacts in {r.folder}/ ({total:.1f} s)")
+            _print_diagnostics(r.warnings, fmt)
+            for text in r.replans:
+                click.echo("\n".join(f"  {line}" for line in text.splitlines()))
+            if r.contingencies:
+                click.echo(f"{r.mission}: contingencies (drone lost at a sortie boundary)")
+                click.echo(r.contingencies)
         if errors:
             raise MissionError(errors)
         return 1 if stale else 0
@@ -264,6 +284,29 @@ def plan(file: str, time_limit: float | None, gap: float | None, fmt: str) -> No
 
     def body() -> int:
         sys.stdout.write(api.plan_json(file, BuildOptions(time_limit, gap)))
+        return 0
+
+    _run(fmt, body)
+
+
+@main.command()
+@click.argument("build_dir", type=click.Path(file_okay=False, exists=True))
+@click.option(
+    "--event",
+    "events",
+    multiple=True,
+    required=True,
+    metavar="TEXT",
+    help='The event, e.g. "d1 fails at 48", "d1 fails at 65 land_here", '
+    '"install_failure s01_sw_03", "drone_delay d2 30 10". Repeatable.',
+)
+@FORMAT
+def replan(build_dir: str, events: tuple[str, ...], fmt: str) -> None:
+    """Replan the build in BUILD_DIR (e.g. build/paper_mockup) after each EVENT."""
+
+    def body() -> int:
+        for folder, summary in api.replan(build_dir, events):
+            click.echo(f"{summary}\n  artefacts in {folder}/")
         return 0
 
     _run(fmt, body)

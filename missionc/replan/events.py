@@ -54,7 +54,7 @@ def _name(kind: str, word: str, names: list[str], sink: DiagnosticSink) -> str:
         sink.error(
             "MC604",
             f"the mission has no {kind} `{word}`",
-            hint=f"did you mean `{guess}`?" if guess else f"{kind}s: {', '.join(names)}",
+            hint=guess or f"{kind}s: {', '.join(names)}",
         )
     return word
 

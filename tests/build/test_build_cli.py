@@ -80,3 +80,31 @@ def test_invalid_mission_exits_1_and_writes_nothing(tmp_path: Path) -> None:
     assert r.returncode == 1
     assert "error[MC206]" in r.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_build_replans_the_mission_file_events(mockup_build: Path) -> None:
+    replan = mockup_build / "replan" / "d1_lost"
+    manifest = json.loads((replan / "manifest.json").read_bytes())
+    assert manifest["verification"]["satisfied"] is True
+    record = json.loads((replan / "replan.json").read_bytes())
+    assert record["event"]["drone"] == "d1"
+
+
+def test_replan_command_writes_a_verified_build(mockup_build: Path, tmp_path: Path) -> None:
+    copy = tmp_path / "paper_mockup"
+    shutil.copytree(mockup_build, copy)
+    r = run_cli("replan", str(copy), "--event", "d1 fails at 65 land_here")
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "verified" in r.stdout
+    folders = [p.name for p in (copy / "replan").iterdir()]
+    assert len(folders) == 2
+    r = run_cli("replan", str(copy), "--event", "d9 fails at 65")
+    assert r.returncode == 1 and "error[MC604]" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_contingency_table(tmp_path: Path) -> None:
+    r = run_cli("build", str(MOCKUP), "-o", str(tmp_path), "--contingencies")
+    assert r.returncode == 0, r.stderr
+    assert "contingencies" in r.stdout and "absorbed" in r.stdout
+    table = json.loads((tmp_path / "paper_mockup" / "contingencies.json").read_bytes())
+    assert table
