@@ -33,7 +33,13 @@ from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
 from missionc.trajectory.primitives import sample_arrays, samples_per_period
 from missionc.trajectory.terms import Nearness, Terms, face_margins, update_terms
-from missionc.trajectory.windows import DroneWindows, all_windows, n_periods, parked_samples
+from missionc.trajectory.windows import (
+    DroneWindows,
+    all_windows,
+    autopilot_margin,
+    n_periods,
+    parked_samples,
+)
 from missionc.verify.safety import closest_approach
 
 FloatArray = NDArray[np.float64]
@@ -81,7 +87,7 @@ def _neglected_tighter(
     mission: Mission, sol: GroupSolution, dense: Mapping[str, FloatArray], terms: Terms
 ) -> bool:
     """True when a margin not in the NLP is below the solution's ρ (needs another round)."""
-    tol = mission.export.path_tolerance
+    tol = autopilot_margin(mission)
     rho = sol.rho - 1e-6
     ws = mission.workspace
     gamma = mission.safety.separation + 2.0 * tol
@@ -251,7 +257,8 @@ def _fail(mission: Mission, sol: GroupSolution, why: str) -> Diagnostic:
         f"tightest: {cause}",
         span,
         hint="give the plan more time for the named leg or hold (slower schedule, larger "
-        "boxes), lower ε, or move the named drones or obstacle apart",
+        "boxes), lower ε, or move the named drones or obstacle apart; separation, obstacle "
+        "and workspace margins include room for export.path_tolerance",
         notes=(f"IPOPT status {sol.report.status} after {sol.report.iterations} iterations",),
     )
 
@@ -286,7 +293,7 @@ def optimise_logged(
     if settings.decompose:
         for round_ in range(settings.conflict_rounds):
             dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
-            margin = eps + 2.0 * mission.export.path_tolerance
+            margin = eps + 2.0 * autopilot_margin(mission)
             bad = [p for p in conflicts(mission, dense, margin) if p[0] in free or p[1] in free]
             if not bad:
                 break

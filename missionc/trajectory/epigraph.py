@@ -37,6 +37,7 @@ from missionc.trajectory.terms import Terms, face_margins
 from missionc.trajectory.windows import (
     BoxWindow,
     DroneWindows,
+    autopilot_margin,
     fixed_waypoints,
     parked_samples,
 )
@@ -140,7 +141,7 @@ def build_rows(
         still, still_pos = parked_samples(w, n, per)
         h = T / (per // nlp_stride)
         tight = a_max * h * h / 8.0
-        tol = mission.export.path_tolerance  # room for the autopilot's straight legs
+        tol = autopilot_margin(mission)  # room for the autopilot's straight legs
         for j in range(3):
             jj = np.full(ks.size, j)
             pk, pk1 = lay.pcol(g, ks, jj), lay.pcol(g, ks - 1, jj)
@@ -256,7 +257,7 @@ def solve_group(
 
     t0 = time.perf_counter()
     T, n = lay.period, lay.n
-    gamma = mission.safety.separation + 2.0 * mission.export.path_tolerance
+    gamma = mission.safety.separation + 2.0 * autopilot_margin(mission)
     rows = build_rows(mission, lay, windows, terms, nlp_stride)
     a_lin, lbl, ubl, lab = _sparse(rows, lay.nx)
     x = ca.SX.sym("x", lay.nx)
@@ -345,7 +346,8 @@ def solve_group(
         d_vals += [np.ones(m), -np.ones(m), np.full(m, -T)]
         n_d += m
     x0 = np.clip(x0, lbx, ubx)
-    lbx[lay.rho], ubx[lay.rho] = -RHO_CAP, min(RHO_CAP, rows.rho_ub, sep_ub)
+    ubx[lay.rho] = min(RHO_CAP, rows.rho_ub, sep_ub)
+    lbx[lay.rho] = min(-RHO_CAP, ubx[lay.rho])
     d_mat = ca.DM.triplet(
         np.concatenate(d_rows).tolist() if d_rows else [],
         np.concatenate(d_cols).tolist() if d_cols else [],

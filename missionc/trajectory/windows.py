@@ -120,11 +120,27 @@ CLIMB_MARGIN = 0.05
 """m: the column's climb and flare heights are reached with this much to spare (solver noise)."""
 
 
+MARGIN_TOLERANCE_CAP = 1.0
+"""m: the most of `export.path_tolerance` the NLP's margins make room for. A coarser tolerance
+cannot be absorbed by margins (Γ + 2·tol would not fit the geometry); emission's exact check of
+the autopilot path (MC501) then reports it."""
+
+
+def autopilot_margin(mission: Mission) -> float:
+    """How far the autopilot's straight legs may stray from the trajectory, as the NLP's
+    margins account for it: the path tolerance, at most `MARGIN_TOLERANCE_CAP`."""
+    return min(mission.export.path_tolerance, MARGIN_TOLERANCE_CAP)
+
+
+COLUMN_TOLERANCE_CAP = 0.4
+"""m: tolerances above this give the columns the half-width of this one (0.1 m)."""
+
+
 def column_half_width(mission: Mission) -> float:
     """Half-width of the take-off and landing columns: a quarter of the path tolerance, so the
     column's corners (and the landing point, also in it) stay within the tolerance of the spot
-    that the waypoint reduction measures from."""
-    return mission.export.path_tolerance / 4.0
+    that the waypoint reduction measures from (at most 0.1 m: a column, not a corridor)."""
+    return min(mission.export.path_tolerance, COLUMN_TOLERANCE_CAP) / 4.0
 
 
 def _vertical_periods(mission: Mission, drone: Drone, height: float, speed: float) -> int:
