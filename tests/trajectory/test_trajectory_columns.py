@@ -4,7 +4,6 @@ margins for the straight legs of the reduced waypoints (Γ + 2·tol, obstacles +
 from __future__ import annotations
 
 import dataclasses
-import os
 from pathlib import Path
 
 import numpy as np
@@ -73,10 +72,6 @@ def test_takeoff_and_landing_columns_hold(firmware: Firmware) -> None:
         assert clear >= tol + m.safety.epsilon - 1e-4
 
 
-@pytest.mark.slow
-@pytest.mark.skipif(
-    not os.environ.get("MISSIONC_SLOW"), reason="a line_1span build takes 1-2 min (MISSIONC_SLOW=1)"
-)
 @pytest.mark.parametrize("firmware", ["ardupilot", "px4"])
 def test_line_1span_builds(firmware: str, tmp_path: Path) -> None:
     from missionc.api import build
