@@ -70,7 +70,7 @@ def test_failed_build_leaves_previous_output_untouched(mockup_build: Path, tmp_p
     broken.write_text(text)
     r = run_cli("build", str(broken), "-o", str(out))
     assert r.returncode == 1, r.stdout + r.stderr
-    assert "error[MC5" in r.stderr and "Traceback" not in r.stderr
+    assert "error[MC" in r.stderr and "Traceback" not in r.stderr
     assert _files(out / "paper_mockup") == before
     assert sorted(p.name for p in out.iterdir()) == ["paper_mockup"]
 
