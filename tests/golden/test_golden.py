@@ -50,8 +50,9 @@ def canonical_text(rel: str, data: bytes) -> str:
 
 
 @pytest.mark.parametrize("mission", FIXTURES)
-def test_golden_build(mission: str, tmp_path: Path) -> None:
-    result = api.build(ROOT / "fixtures" / f"{mission}.yaml", tmp_path, emit=("plan", "stl"))
+def test_golden_build(mission: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(ROOT)  # spans name the file as given: relative, as in a user's repo
+    result = api.build(Path("fixtures") / f"{mission}.yaml", tmp_path, emit=("plan", "stl"))
     folder = result.folder
     produced = {
         str(p.relative_to(folder)): canonical_text(str(p.relative_to(folder)), p.read_bytes())
