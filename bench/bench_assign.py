@@ -12,6 +12,7 @@ import json
 import time
 from pathlib import Path
 
+from bench.straight_line import straight_line_yaml
 from missionc.assign.solve import solve
 from missionc.assign.trips import geometry
 from missionc.ir.mission import Mission
@@ -23,44 +24,18 @@ TIME_LIMIT = 60.0
 
 
 def line_yaml(spans: int, *, drones_per_station: int = 2, horizon_h: float = 4.0) -> str:
-    """A straight line of `spans` spans of 300 m, towers 40 m, one shield wire with 3 m sag,
-    diverters every 10 m kept 10 m from the towers, a station 40 m to the side every two
-    spans, drones of capacity 5, objective total distance."""
-    towers = "\n".join(
-        f"    - {{name: tw{k:02d}, position: [{300 * k}, 0], height: 40, footprint: [4, 4]}}"
-        for k in range(spans + 1)
-    )
+    """A straight line of `spans` spans (bench/straight_line.py), a station every two spans,
+    objective total distance."""
     n_st = max(1, (spans + 1) // 2)
-    stations, drones = [], []
-    for k in range(n_st):
-        x = min(300 * (2 * k + 1), 300 * spans - 150)
-        stations.append(f"  - {{name: rs{k + 1}, min: [{x - 6}, -46, 0], max: [{x + 6}, -34, 2]}}")
-        for j in range(drones_per_station):
-            px = x - 4 + 8 * j / max(1, drones_per_station - 1)
-            drones.append(
-                f"  - {{name: d{k + 1}{chr(97 + j)}, start: rs{k + 1}, capacity: 5, "
-                f"max_velocity: [3, 3, 2], max_acceleration: 2, pad: [{px:g}, -40, 1]}}"
-            )
-    return f"""mission: line_{spans}span_bench
-origin: {{lat: 50.85, lon: 4.35, alt: 60.0}}
-workspace: {{min: [-20, -60, 0], max: [{300 * spans + 20}, 20, 60]}}
-powerline:
-  towers:
-{towers}
-  wires:
-    - {{name: sw, lateral: 0, height: 0, sag: 3}}
-  spacing: 10 m
-  keep_clear: 10 m
-  hold: {{size: [1.0, 1.0, 0.8], above: 1.5}}
-  clearance: 0.5
-stations:
-{chr(10).join(stations)}
-drones:
-{chr(10).join(drones)}
-timing: {{horizon: {horizon_h} h, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}}
-safety: {{separation: 5 m, epsilon: 0.1 m}}
-objective: {{kind: distance}}
-"""
+    xs = [min(300 * (2 * k + 1), 300 * spans - 150) for k in range(n_st)]
+    return straight_line_yaml(
+        f"line_{spans}span_bench",
+        spans,
+        xs,
+        drones_per_station=drones_per_station,
+        horizon=f"{horizon_h} h",
+        objective="{kind: distance}",
+    )
 
 
 def line_mission(spans: int) -> Mission:

@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from bench.straight_line import straight_line_yaml
 from missionc.assign import assign
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import Formulation, Mission
@@ -38,42 +39,16 @@ GROWTH_SPANS = (1, 2, 4)
 
 
 def growth_yaml(spans: int) -> str:
-    """A straight line of `spans` spans of 300 m (towers 40 m, one shield wire, sag 3 m,
-    diverters every 10 m kept 10 m from the towers: 28 per span), one station 40 m to the side
-    of every span with two drones of capacity 5; horizon 15 min (N = 900)."""
-    towers = "\n".join(
-        f"    - {{name: tw{k:02d}, position: [{300 * k}, 0], height: 40, footprint: [4, 4]}}"
-        for k in range(spans + 1)
+    """A straight line of `spans` spans (bench/straight_line.py), one station beside every
+    span with two drones; horizon 15 min (N = 900)."""
+    return straight_line_yaml(
+        f"line_{spans}span_traj",
+        spans,
+        [150 + 300 * k for k in range(spans)],
+        drones_per_station=2,
+        horizon="15 min",
+        objective="{kind: makespan, energy_weight: 0.01}",
     )
-    stations, drones = [], []
-    for k in range(spans):
-        x = 150 + 300 * k
-        stations.append(f"  - {{name: rs{k + 1}, min: [{x - 6}, -46, 0], max: [{x + 6}, -34, 2]}}")
-        for j in range(2):
-            drones.append(
-                f"  - {{name: d{k + 1}{chr(97 + j)}, start: rs{k + 1}, capacity: 5, "
-                f"max_velocity: [3, 3, 2], max_acceleration: 2, pad: [{x - 4 + 8 * j}, -40, 1]}}"
-            )
-    return f"""mission: line_{spans}span_traj
-origin: {{lat: 50.85, lon: 4.35, alt: 60.0}}
-workspace: {{min: [-20, -60, 0], max: [{300 * spans + 20}, 20, 60]}}
-powerline:
-  towers:
-{towers}
-  wires:
-    - {{name: sw, lateral: 0, height: 0, sag: 3}}
-  spacing: 10 m
-  keep_clear: 10 m
-  hold: {{size: [1.0, 1.0, 0.8], above: 1.5}}
-  clearance: 0.5
-stations:
-{chr(10).join(stations)}
-drones:
-{chr(10).join(drones)}
-timing: {{horizon: 15 min, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}}
-safety: {{separation: 5 m, epsilon: 0.1 m}}
-objective: {{kind: makespan, energy_weight: 0.01}}
-"""
 
 
 def _variant(mission: Mission, formulation: Formulation, weight: float) -> Mission:
