@@ -131,48 +131,49 @@ def resolve(
         names[name] = span
         return True
 
-    obstacles: list[Obstacle] = []
-    for i, d in enumerate(data.get("obstacles") or []):
-        p: Path = ("obstacles", i)
-        b = c.box(d, p, f"obstacle `{d['name']}`")
-        if declare(d["name"], p) and b:
-            obstacles.append(Obstacle(d["name"], b, ObstacleKind.BOX, c.span(p)))
-    stations: list[Station] = []
-    broken: set[str] = set()  # names defined with errors: no follow-up diagnostics about them
-    for i, d in enumerate(data.get("stations") or []):
-        p = ("stations", i)
-        b = c.box(d, p, f"station `{d['name']}`")
-        if b is None:
-            broken.add(d["name"])
-        if declare(d["name"], p) and b:
-            stations.append(Station(d["name"], b, c.span(p)))
-            if not b.inside(ws):
-                sink.error(
-                    "MC210",
-                    f"station `{d['name']}` is not inside the workspace",
-                    c.span(p),
-                    hint="move the station or enlarge the workspace",
-                )
-    homes: list[Home] = []
-    for i, d in enumerate(data.get("homes") or []):
-        p = ("homes", i)
-        b = c.box(d, p, f"home `{d['name']}`")
-        if declare(d["name"], p) and b:
-            homes.append(Home(d["name"], b, c.span(p)))
-            if not b.inside(ws):
-                sink.error(
-                    "MC210",
-                    f"home `{d['name']}` is not inside the workspace",
-                    c.span(p),
-                    hint="move the home region or enlarge the workspace",
-                )
-    targets: list[Target] = []
-    for i, d in enumerate(data.get("targets") or []):
-        p = ("targets", i)
-        b = c.box(d, p, f"target `{d['name']}`")
-        wp = c.vec(d["wire_point"], Dim.LENGTH, (*p, "wire_point")) if "wire_point" in d else None
-        if declare(d["name"], p) and b:
-            targets.append(Target(d["name"], b, c.span(p), wp))
+    broken: set[str] = set()  # stations defined with errors: no follow-up diagnostics
+
+    def regions(
+        key: str, what: str, in_workspace: bool
+    ) -> list[tuple[int, dict[str, Any], Box, Span]]:
+        """(index, item, box, span) of the valid boxes of section `key`, each declared once;
+        MC210 when one must lie in the workspace and does not."""
+        out = []
+        for i, d in enumerate(data.get(key) or []):
+            p: Path = (key, i)
+            b = c.box(d, p, f"{what} `{d['name']}`")
+            if b is None and key == "stations":
+                broken.add(d["name"])
+            if declare(d["name"], p) and b:
+                out.append((i, d, b, c.span(p)))
+                if in_workspace and not b.inside(ws):
+                    sink.error(
+                        "MC210",
+                        f"{what} `{d['name']}` is not inside the workspace",
+                        c.span(p),
+                        hint=f"move the {what} or enlarge the workspace",
+                    )
+        return out
+
+    obstacles = [
+        Obstacle(d["name"], b, ObstacleKind.BOX, span)
+        for _, d, b, span in regions("obstacles", "obstacle", False)
+    ]
+    stations = [
+        Station(d["name"], b, span) for _, d, b, span in regions("stations", "station", True)
+    ]
+    homes = [Home(d["name"], b, span) for _, d, b, span in regions("homes", "home", True)]
+    targets = [
+        Target(
+            d["name"],
+            b,
+            span,
+            c.vec(d["wire_point"], Dim.LENGTH, ("targets", i, "wire_point"))
+            if "wire_point" in d
+            else None,
+        )
+        for i, d, b, span in regions("targets", "target", False)
+    ]
 
     line = None
     if "powerline" in data:
