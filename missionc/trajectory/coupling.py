@@ -135,27 +135,10 @@ def solve_refined(
     dense.update({d: _dense(mission, *start[d]) for d in group})
     terms = Terms()
     update_terms(terms, mission, group, dense, stride, settings.nearness)
-    cur = dict(start)
     name = "nlp_" + "_".join(group)
-    sol = solve_group(
-        mission,
-        lay,
-        windows,
-        cur,
-        constant,
-        terms,
-        stride,
-        name,
-        settings.hessian,
-        settings.max_seconds,
-    )
-    for _ in range(settings.refine_rounds):
-        dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
-        if not _neglected_tighter(mission, sol, dense, terms):
-            break
-        update_terms(terms, mission, group, dense, stride, settings.nearness)
-        cur = {d: (sol.positions[d], sol.velocities[d]) for d in group}
-        sol = solve_group(
+
+    def solve(cur: Mapping[str, tuple[FloatArray, FloatArray]]) -> GroupSolution:
+        return solve_group(
             mission,
             lay,
             windows,
@@ -167,6 +150,14 @@ def solve_refined(
             settings.hessian,
             settings.max_seconds,
         )
+
+    sol = solve(start)
+    for _ in range(settings.refine_rounds):
+        dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
+        if not _neglected_tighter(mission, sol, dense, terms):
+            break
+        update_terms(terms, mission, group, dense, stride, settings.nearness)
+        sol = solve({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol
 
 
