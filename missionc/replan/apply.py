@@ -15,15 +15,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 
-import numpy as np
-
-from missionc.assign.legs import axis_time, detour
 from missionc.diagnostics import DiagnosticSink
 from missionc.ir.mission import (
     Box,
-    DroneRole,
     Event,
     EventKind,
     FailureMode,
@@ -33,51 +28,12 @@ from missionc.ir.mission import (
 )
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.reassign import Candidate
+from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds
 from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
-from missionc.trajectory.guess import obstacle_set
 from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
 
 LANDING_SITE_HALF = 0.5
 """Half width (m) of the landing site box of a LAND_HERE failure."""
-
-
-@dataclass(frozen=True, slots=True)
-class Applied:
-    """The event applied (see the module docstring). `kept` is per drone the sorties kept
-    (cut at the event); `t_pin` the waypoint time up to which every trajectory is kept."""
-
-    event: Event
-    time: float
-    mission: Mission
-    kept: tuple[DronePlan, ...]
-    targets: tuple[str, ...]
-    origin: tuple[tuple[str, str], ...]
-    """(target, drone that had it) for each target to reassign."""
-    candidates: tuple[Candidate, ...]
-    failed: str | None
-    states: tuple[DroneState, ...]
-    cancelled: tuple[tuple[str, int], ...]
-    retimed: tuple[tuple[str, int, float, float], ...]
-
-    @property
-    def t_pin(self) -> float:
-        return math.floor(self.time / self.mission.timing.period + 1e-9) * (
-            self.mission.timing.period
-        )
-
-
-def _leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
-    d = mission.drone(drone)
-    pts = detour(np.asarray(a), np.asarray(b), obstacle_set(mission))
-    pieces = np.diff(np.stack(pts), axis=0)
-    secs = axis_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max))
-    return float(np.sum(secs))
-
-
-def _final(s: Sortie) -> Sortie:
-    """A sortie that is now its drone's last (no refill after it)."""
-    return dataclasses.replace(s, refill_end=s.land)
 
 
 def _site(mission: Mission, drone: str, p: Vec3) -> Station:
@@ -115,7 +71,7 @@ def _cut_failed(
         if e.mode is FailureMode.LAND_AT_STATION and len(done) == len(flying.visits):
             land = flying.land  # already on its way home: nothing changes in this sortie
         else:
-            secs = _leg_seconds(mission, st.drone, here, spot)
+            secs = leg_seconds(mission, st.drone, here, spot)
             # time to stop first (the leg time is from rest), and four periods of slack
             a_max = mission.drone(st.drone).a_max
             stop = max(abs(v) / a for v, a in zip(st.velocity, a_max, strict=True))
@@ -133,7 +89,7 @@ def _cut_failed(
             retimed.append((st.drone, flying.index, flying.land, land))
         kept.append(cut)
     if kept:
-        kept[-1] = _final(kept[-1])
+        kept[-1] = final_sortie(kept[-1])
     final = kept[-1].end_station if kept else mission.drone(st.drone).start
     drones = tuple(
         dataclasses.replace(d, home=final) if d.name == st.drone else d for d in new_mission.drones
@@ -145,47 +101,6 @@ def _cut_failed(
         cancelled,
         retimed,
     )
-
-
-def _candidates(
-    mission: Mission,
-    plans: tuple[DronePlan, ...],
-    traj: Trajectory,
-    exclude: str | None,
-    t: float,
-    reserve_delay: float,
-) -> tuple[Candidate, ...]:
-    """Drones that can fly more sorties: after their last kept landing (at a station) and a
-    refill; a drone with no sortie from its pad at t (an active drone) or at t +
-    `reserve_delay` (a reserve waiting on the ground)."""
-    timing = mission.timing
-    stations = {s.name for s in mission.stations}
-    by_name = {p.drone: p.sorties for p in plans}
-    out = []
-    for d in mission.drones:
-        if d.name == exclude:
-            continue
-        sorties = by_name.get(d.name, ())
-        if sorties:
-            last = sorties[-1]
-            if last.end_station not in stations:
-                continue
-            ready = max(
-                ceil_period(last.land + timing.t_refill, timing.period),
-                ceil_period(t, timing.period),
-            )
-            pad = position_at(traj.drone(d.name), timing.period, timing.sample_period, last.land)
-            box = mission.station(last.end_station).box
-            pad = (
-                float(np.clip(pad[0], box.lo[0], box.hi[0])),
-                float(np.clip(pad[1], box.lo[1], box.hi[1])),
-                float(np.clip(pad[2], box.lo[2], box.hi[2])),
-            )
-            out.append(Candidate(d.name, last.end_station, pad, ready))
-        else:
-            wait = reserve_delay if d.role is DroneRole.RESERVE else 0.0
-            out.append(Candidate(d.name, d.start, d.pad, ceil_period(t + wait, timing.period)))
-    return tuple(out)
 
 
 def repool(
@@ -209,7 +124,7 @@ def repool(
             continue
         keep = [s for s in dp.sorties if s.takeoff < t]
         if keep:
-            keep[-1] = _final(keep[-1])
+            keep[-1] = final_sortie(keep[-1])
         final = keep[-1].end_station if keep else dp.start_station
         kept.append(DronePlan(dp.drone, dp.start_station, final, tuple(keep)))
         for s in drop:
@@ -225,7 +140,7 @@ def repool(
         kept=tuple(kept),
         targets=tuple(order),
         origin=tuple((q, origin[q]) for q in order),
-        candidates=_candidates(mission, tuple(kept), trajectory, fixed, t, reserve_delay),
+        candidates=candidates(mission, tuple(kept), trajectory, fixed, t, reserve_delay),
         cancelled=tuple(cancelled),
     )
 
@@ -293,7 +208,7 @@ def _delay(
         if a != b
     ]
     if keep:
-        keep[-1] = _final(keep[-1]) if drop else keep[-1]
+        keep[-1] = final_sortie(keep[-1]) if drop else keep[-1]
     final = keep[-1].end_station if keep else mission.drone(event.drone).start
     dp = plan.drone_plan(event.drone)
     cut = DronePlan(event.drone, dp.start_station, final, tuple(keep))
@@ -306,7 +221,7 @@ def _delay(
         )
         new_mission = dataclasses.replace(mission, drones=drones)
     kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
-    cands = _candidates(mission, kept, trajectory, event.drone, t, reserve_delay)
+    cands = candidates(mission, kept, trajectory, event.drone, t, reserve_delay)
     return Applied(
         event,
         t,
@@ -372,7 +287,7 @@ def apply_event(
         done = {v.target for s in cut.sorties for v in s.visits}
         left = tuple(v.target for s in dp.sorties for v in s.visits if v.target not in done)
         kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
-        cands = _candidates(mission, kept, trajectory, event.drone, t, delay)
+        cands = candidates(mission, kept, trajectory, event.drone, t, delay)
         return Applied(
             event,
             t,
@@ -405,7 +320,7 @@ def apply_event(
                 for s in p.sorties
             )
             kept_plans.append(dataclasses.replace(p, sorties=ss))
-        cands = _candidates(mission, tuple(kept_plans), trajectory, None, t, delay)
+        cands = candidates(mission, tuple(kept_plans), trajectory, None, t, delay)
         assert event.target is not None
         return Applied(
             event,

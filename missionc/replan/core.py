@@ -26,7 +26,8 @@ from missionc.ir.mission import Event, Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
-from missionc.replan.apply import Applied, apply_event, repool
+from missionc.replan.applied import Applied
+from missionc.replan.apply import apply_event, repool
 from missionc.replan.reassign import Reassignment, reassign
 from missionc.trajectory.coupling import TrajectorySettings
 

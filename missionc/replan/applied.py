@@ -1,0 +1,117 @@
+"""What every kind of event produces, and the pieces the kinds share.
+
+`Applied` is an event applied to a built plan (the input of reassignment and merging);
+`leg_seconds` the flight time of one leg around the obstacles, `final_sortie` a sortie made its
+drone's last, `candidates` the drones that can take new work after the event.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Collection, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from missionc.assign.legs import axis_time, detour
+from missionc.ir.mission import DroneRole, Event, Mission, Vec3
+from missionc.ir.plan import DronePlan, Sortie
+from missionc.ir.trajectory import Trajectory
+from missionc.replan.reassign import Candidate
+from missionc.replan.state import DroneState, ceil_period, position_at
+from missionc.trajectory.guess import obstacle_set
+
+
+@dataclass(frozen=True, slots=True)
+class Applied:
+    """The event applied. `kept` is per drone the sorties kept (cut at the event);
+    `targets` the targets to reassign, `origin` (target, drone that had it) for each;
+    `candidates` the drones that can take them; `failed` the drone lost (if any); `closed`
+    the stations no new sortie may use; `cancelled` (drone, sortie index) and `retimed`
+    (drone, sortie index, old landing, new landing); `t_pin` the waypoint time up to which
+    every trajectory is kept."""
+
+    event: Event
+    time: float
+    mission: Mission
+    kept: tuple[DronePlan, ...]
+    targets: tuple[str, ...]
+    origin: tuple[tuple[str, str], ...]
+    candidates: tuple[Candidate, ...]
+    failed: str | None
+    states: tuple[DroneState, ...]
+    cancelled: tuple[tuple[str, int], ...]
+    retimed: tuple[tuple[str, int, float, float], ...]
+    closed: tuple[str, ...] = ()
+
+    @property
+    def t_pin(self) -> float:
+        return math.floor(self.time / self.mission.timing.period + 1e-9) * (
+            self.mission.timing.period
+        )
+
+
+def leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
+    """Seconds from rest at `a` to rest at `b` over the obstacles (the assignment's estimate)."""
+    d = mission.drone(drone)
+    pts = detour(np.asarray(a), np.asarray(b), obstacle_set(mission))
+    pieces = np.diff(np.stack(pts), axis=0)
+    secs = axis_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max))
+    return float(np.sum(secs))
+
+
+def final_sortie(s: Sortie) -> Sortie:
+    """A sortie that is now its drone's last (no refill after it)."""
+    return dataclasses.replace(s, refill_end=s.land)
+
+
+def candidates(
+    mission: Mission,
+    plans: tuple[DronePlan, ...],
+    traj: Trajectory,
+    exclude: str | None,
+    t: float,
+    reserve_delay: float,
+    *,
+    closed: Collection[str] = (),
+    spots: Mapping[str, Vec3] | None = None,
+) -> tuple[Candidate, ...]:
+    """Drones that can fly more sorties: after their last kept landing (at a station) and a
+    refill; a drone with no sortie from its pad at t (an active drone) or at t +
+    `reserve_delay` (a reserve waiting on the ground). A drone on the ground in a `closed`
+    station takes no more work. `spots` overrides where a drone stands after its last kept
+    landing (a landing the original trajectory does not fly)."""
+    timing = mission.timing
+    stations = {s.name for s in mission.stations} - set(closed)
+    by_name = {p.drone: p.sorties for p in plans}
+    out = []
+    for d in mission.drones:
+        if d.name == exclude:
+            continue
+        sorties = by_name.get(d.name, ())
+        if sorties:
+            last = sorties[-1]
+            if last.end_station not in stations:
+                continue
+            ready = max(
+                ceil_period(last.land + timing.t_refill, timing.period),
+                ceil_period(t, timing.period),
+            )
+            if spots is not None and d.name in spots:
+                pad = spots[d.name]
+            else:
+                pad = position_at(
+                    traj.drone(d.name), timing.period, timing.sample_period, last.land
+                )
+            box = mission.station(last.end_station).box
+            pad = (
+                float(np.clip(pad[0], box.lo[0], box.hi[0])),
+                float(np.clip(pad[1], box.lo[1], box.hi[1])),
+                float(np.clip(pad[2], box.lo[2], box.hi[2])),
+            )
+            out.append(Candidate(d.name, last.end_station, pad, ready))
+        elif d.start in stations:
+            wait = reserve_delay if d.role is DroneRole.RESERVE else 0.0
+            out.append(Candidate(d.name, d.start, d.pad, ceil_period(t + wait, timing.period)))
+    return tuple(out)
