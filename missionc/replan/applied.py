@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Collection, Mapping
+from collections.abc import Collection
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +21,10 @@ from missionc.ir.trajectory import Trajectory
 from missionc.replan.reassign import Candidate
 from missionc.replan.state import DroneState, ceil_period, position_at
 from missionc.trajectory.guess import obstacle_set
+from missionc.trajectory.windows import landing_spot
+
+LANDED_TOLERANCE = 0.1
+"""m: how far outside its station's box a trajectory may be and still count as landed there."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,13 +79,12 @@ def candidates(
     reserve_delay: float,
     *,
     closed: Collection[str] = (),
-    spots: Mapping[str, Vec3] | None = None,
 ) -> tuple[Candidate, ...]:
     """Drones that can fly more sorties: after their last kept landing (at a station) and a
     refill; a drone with no sortie from its pad at t (an active drone) or at t +
     `reserve_delay` (a reserve waiting on the ground). A drone on the ground in a `closed`
-    station takes no more work. `spots` overrides where a drone stands after its last kept
-    landing (a landing the original trajectory does not fly)."""
+    station takes no more work. A drone stands where its trajectory lands it; after a landing
+    the trajectory does not fly (a redirected sortie), at the station's landing spot."""
     timing = mission.timing
     stations = {s.name for s in mission.stations} - set(closed)
     by_name = {p.drone: p.sorties for p in plans}
@@ -98,13 +101,13 @@ def candidates(
                 ceil_period(last.land + timing.t_refill, timing.period),
                 ceil_period(t, timing.period),
             )
-            if spots is not None and d.name in spots:
-                pad = spots[d.name]
-            else:
-                pad = position_at(
-                    traj.drone(d.name), timing.period, timing.sample_period, last.land
-                )
+            pad = position_at(traj.drone(d.name), timing.period, timing.sample_period, last.land)
             box = mission.station(last.end_station).box
+            if not all(
+                lo - LANDED_TOLERANCE <= x <= hi + LANDED_TOLERANCE
+                for x, lo, hi in zip(pad, box.lo, box.hi, strict=True)
+            ):
+                pad = landing_spot(mission, d, last.end_station)
             pad = (
                 float(np.clip(pad[0], box.lo[0], box.hi[0])),
                 float(np.clip(pad[1], box.lo[1], box.hi[1])),

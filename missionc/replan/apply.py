@@ -7,8 +7,8 @@ event (a failed drone keeps what it flew; its flight in progress ends at its sor
 station with no more installs, or straight down for LAND_HERE), the targets to reassign and
 the candidate drones with the time and station they are ready.
 Errors: MC602 (the event is after the drone finished, or concerns a drone with no plan),
-MC604 (an unknown name), MC605 (an event kind replanning does not handle), MC601 (a delay
-that pushes the sortie in flight past the horizon).
+MC604 (an unknown name), MC601 (a delay that pushes the sortie in flight past the horizon).
+A station closing is applied by `replan.closure`.
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ from missionc.ir.mission import (
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds
+from missionc.replan.closure import close_station
 from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
 from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
 
@@ -140,7 +141,9 @@ def repool(
         kept=tuple(kept),
         targets=tuple(order),
         origin=tuple((q, origin[q]) for q in order),
-        candidates=candidates(mission, tuple(kept), trajectory, fixed, t, reserve_delay),
+        candidates=candidates(
+            mission, tuple(kept), trajectory, fixed, t, reserve_delay, closed=applied.closed
+        ),
         cancelled=tuple(cancelled),
     )
 
@@ -337,11 +340,5 @@ def apply_event(
         )
     if event.kind is EventKind.DRONE_DELAY:
         return _delay(mission, plan, trajectory, event, delay, sink)
-    sink.error(
-        "MC605",
-        f"event `{event.name}`: replanning does not handle `{event.kind.value}` events yet",
-        span,
-        hint="drone_failure, install_failure and drone_delay events are replanned",
-    )
-    sink.check()
-    raise AssertionError("unreachable")
+    assert event.kind is EventKind.STATION_CLOSED, event.kind
+    return close_station(mission, plan, trajectory, event, delay)

@@ -5,7 +5,7 @@ the mission after the event, a Plan over the whole horizon on the same clock (th
 unchanged, unaffected drones keep their sorties, the left-over targets appended as new
 sorties of the drones that take them), a Trajectory whose prefix up to the event is the
 original one, its Verdict and a structured diff. Raises MissionError: MC601 when the fleet
-cannot absorb the event within the horizon (with the best partial plan), MC602/MC604/MC605
+cannot absorb the event within the horizon (with the best partial plan), MC602/MC604
 (see `apply`), MC4xx when the new trajectory does not verify.
 
 Trajectory: the drones whose plan changed are re-solved after their pin (the failed drone
@@ -28,6 +28,7 @@ from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 from missionc.replan.applied import Applied
 from missionc.replan.apply import apply_event, repool
+from missionc.replan.closure import without_stations
 from missionc.replan.reassign import Reassignment, reassign
 from missionc.trajectory.coupling import TrajectorySettings
 
@@ -158,7 +159,7 @@ def absorb(
     off at or after the event pooled too (`repool`). With `partial`, an incomplete answer
     holds the best partial plan found (fewest targets unplaced). Without `wide`, only the
     first step is tried; `first_fit` is passed to `reassign`. Drones in `unavailable` (lost
-    in an earlier event) take no work."""
+    in an earlier event) take no work; new sorties use no station the event closed."""
 
     def usable(a: Applied) -> Applied:
         keep = tuple(c for c in a.candidates if c.drone not in unavailable)
@@ -166,8 +167,9 @@ def absorb(
 
     delay = mission.timing.t_refill if reserve_delay is None else reserve_delay
     applied = usable(applied)
+    open_mission = without_stations(mission, applied.closed)
     new = reassign(
-        mission, applied.targets, applied.candidates, time_limit=time_limit, partial=False
+        open_mission, applied.targets, applied.candidates, time_limit=time_limit, partial=False
     )
     if new.complete:
         return applied, new
@@ -175,7 +177,7 @@ def absorb(
     broad: Reassignment | None = None
     if pooled is not applied:
         broad = reassign(
-            mission,
+            open_mission,
             pooled.targets,
             pooled.candidates,
             time_limit=time_limit,
@@ -186,7 +188,7 @@ def absorb(
             return pooled, broad
     if not partial:
         return applied, new
-    narrow = reassign(mission, applied.targets, applied.candidates, time_limit=time_limit)
+    narrow = reassign(open_mission, applied.targets, applied.candidates, time_limit=time_limit)
     if broad is not None and len(broad.unplaced) < len(narrow.unplaced):
         return pooled, broad
     return applied, narrow

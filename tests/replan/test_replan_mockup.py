@@ -159,13 +159,6 @@ def test_mc602_after_the_drone_finished() -> None:
     assert err.value.diagnostics[0].code == "MC602"
 
 
-def test_unsupported_event_kind_is_mc605() -> None:
-    m, p, tr = built()
-    with pytest.raises(MissionError) as err:
-        replan(m, p, tr, parse_event("station_closed rs2 60", m))
-    assert err.value.diagnostics[0].code == "MC605"
-
-
 def test_failure_mode_default_is_land_at_station() -> None:
     m, _, _ = built()
     assert parse_event("d1 fails at 48", m).mode is FailureMode.LAND_AT_STATION
