@@ -7,7 +7,9 @@ pin and the new plan after it, and every other drone is the base unchanged (held
 the NLP, so the re-solved drones keep Γ_dis from them).
 
 The schedule windows of a re-solved drone are clipped to its pin: a window or leg that ended
-before it is dropped, one in progress starts at the pin (a leg from the pinned position). If
+before it is dropped, one in progress starts at the pin (a leg from the pinned position); a
+drone on the ground at its pin stays parked where it is until its next take-off (for the
+rest of the horizon when it has no sortie left). If
 the re-solved drones alone cannot reach ε against the others held constant, every drone is
 re-solved jointly with its own pin (`fallback_pin`), when one is given.
 """
@@ -37,6 +39,9 @@ from missionc.trajectory.windows import DroneWindows, all_windows, n_periods
 
 FloatArray = NDArray[np.float64]
 
+REST_SPEED = 1e-6
+"""m/s: a pinned waypoint this slow is at rest (it may start a parked range)."""
+
 
 def _arrays(d: DroneTrajectory) -> tuple[FloatArray, FloatArray]:
     return np.asarray(d.positions, dtype=np.float64), np.asarray(d.velocities, dtype=np.float64)
@@ -55,7 +60,20 @@ def clip_windows(w: DroneWindows, p: FloatArray, v: FloatArray, pin: int) -> Dro
         legs.append(leg)
     rows: tuple[Vec3, ...] = tuple((float(a), float(b), float(c)) for a, b, c in p[: pin + 1])
     vrows: tuple[Vec3, ...] = tuple((float(a), float(b), float(c)) for a, b, c in v[: pin + 1])
-    return DroneWindows(w.drone, rows[-1], pin, wins, tuple(legs), prefix=(rows, vrows))
+    at_rest = bool(np.all(np.abs(v[pin]) <= REST_SPEED))
+    parked: list[tuple[int, int, Vec3]] = []
+    for ka, kb, point in w.parked:
+        if kb <= pin:
+            continue
+        if ka > pin:
+            parked.append((ka, kb, point))
+        elif at_rest:  # on the ground at the pin: it stays where it is
+            parked.append((pin, kb, here))
+    if w.idle and w.pinned_until > pin and at_rest:
+        parked.append((pin, w.pinned_until, here))  # a drone with no sortie stays put
+    return DroneWindows(
+        w.drone, rows[-1], pin, wins, tuple(legs), prefix=(rows, vrows), parked=tuple(parked)
+    )
 
 
 def _guess(

@@ -208,3 +208,12 @@ def test_replan_of_a_replan_keeps_the_lost_drone_out() -> None:
         )
     d = err.value.diagnostics[0]
     assert d.code == "MC601" and "d1" not in " ".join(d.notes)
+
+
+def test_drone_lost_before_its_first_take_off_stays_on_its_pad() -> None:
+    m, p, tr = built()
+    r = replan(m, p, tr, parse_event("d1 fails at 0", m))
+    assert r.verdict.satisfied and r.plan.drone_plan("d1").sorties == ()
+    pad = np.asarray(m.drone("d1").pad)
+    positions = np.asarray(r.trajectory.drone("d1").positions)
+    assert np.abs(positions - pad).max() < 1e-6
