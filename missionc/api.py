@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import click
 
@@ -26,6 +27,9 @@ from missionc.output import differences, write_atomically
 from missionc.pipeline import BuildContext, BuildOptions, BuildState, run
 from missionc.summary import summarise
 from missionc.syntax.load import load_mission
+
+if TYPE_CHECKING:
+    from missionc.replan.contingency import ContingencyMode
 
 IR_KINDS = ("mission", "stl", "plan", "trajectory")
 
@@ -165,11 +169,14 @@ def build(
     check_only: bool = False,
     progress: Callable[[str], None] | None = None,
     events: bool = True,
-    contingencies: bool = False,
+    contingencies: ContingencyMode | bool | None = None,
+    jobs: int = 1,
 ) -> BuildResult:
     """Build one mission into `out_dir/<mission>/` (or, with `check_only`, compare only):
     the stages, then a replan build per event of the mission file (`events`) and, with
-    `contingencies`, the table of drone losses the fleet can absorb."""
+    `contingencies` (a depth; True is the full replan), the table of drone losses the fleet
+    can absorb, with each verified replan under `contingencies/`; its rows run in `jobs`
+    processes."""
     ctx = BuildContext(options or BuildOptions(), progress or (lambda _m: None))
     state = run(path, ctx)
     assert state.mission is not None
@@ -183,13 +190,26 @@ def build(
     table_text = None
     if contingencies:
         from missionc.emit.canonical import canonical_json
+        from missionc.replan import ContingencyMode
         from missionc.replan import contingencies as contingency_table
 
         assert state.plan and state.trajectory
+        ctx.progress("contingencies")
         start = time.perf_counter()
-        table = contingency_table(state.mission, state.plan, state.trajectory)
+        mode = (
+            contingencies if isinstance(contingencies, ContingencyMode) else ContingencyMode.REPLAN
+        )
+        table, replans_files = contingency_table(
+            state.mission,
+            state.plan,
+            state.trajectory,
+            mode=mode,
+            jobs=jobs,
+            tool_version=__version__,
+        )
         ctx.timings["contingencies"] = time.perf_counter() - start
         table_text = table.text()
+        files.update(replans_files)
         files["contingencies.json"] = canonical_json(table.to_json(), indent=2)
     results = {
         "mission": state.mission.name,

@@ -144,9 +144,11 @@ def _progress_printer(name: str) -> Callable[[str], None]:
 
 
 def _build_one(
-    args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool, bool],
+    args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool, str | None, int],
 ) -> api.BuildResult:
-    path, out, options, emit, check_only, show, contingencies = args
+    from missionc.replan.contingency import ContingencyMode
+
+    path, out, options, emit, check_only, show, contingencies, jobs = args
     progress = _progress_printer(Path(path).stem) if show else None
     return api.build(
         path,
@@ -155,7 +157,8 @@ def _build_one(
         emit=emit,
         check_only=check_only,
         progress=progress,
-        contingencies=contingencies,
+        contingencies=ContingencyMode(contingencies) if contingencies else None,
+        jobs=jobs,
     )
 
 
@@ -182,7 +185,8 @@ def _build_one(
     default=1,
     show_default=True,
     type=click.IntRange(1, 64),
-    help="Missions built in parallel (separate processes).",
+    help="Missions built in parallel (separate processes); for one mission, its contingency "
+    "replans.",
 )
 @click.option(
     "--emit-ir",
@@ -194,8 +198,13 @@ def _build_one(
 @assign_options
 @click.option(
     "--contingencies",
-    is_flag=True,
-    help="Also tabulate, for every drone and sortie boundary, whether the fleet absorbs its loss.",
+    type=click.Choice(["replan", "assign"]),
+    is_flag=False,
+    flag_value="replan",
+    default=None,
+    help="Also replan the loss of every drone at every sortie boundary: full verified replans "
+    "under DIR/<name>/contingencies/ (replan, the default), or the reassignment only "
+    "(assign, quick). Tabulated in the terminal and the manifest.",
 )
 @click.option(
     "--formulation",
@@ -213,7 +222,7 @@ def build(
     time_limit: float | None,
     gap: float | None,
     formulation: str | None,
-    contingencies: bool,
+    contingencies: str | None,
     fmt: str,
 ) -> None:
     """Build mission FILES into verified autopilot missions, an MCAP log and a manifest."""
@@ -221,7 +230,11 @@ def build(
     options = BuildOptions(time_limit, gap, Formulation(formulation) if formulation else None)
 
     def body() -> int:
-        jobs_args = [(f, out, options, emit, check_only, jobs == 1, contingencies) for f in files]
+        # one mission: its contingency replans use the jobs; several: the missions do
+        inner = jobs if len(files) == 1 else 1
+        jobs_args = [
+            (f, out, options, emit, check_only, jobs == 1, contingencies, inner) for f in files
+        ]
         results: list[api.BuildResult] = []
         errors: list[Diagnostic] = []
         if jobs == 1 or len(files) == 1:

@@ -3,7 +3,8 @@
 `parse_event(text, mission) -> Event` (command-line syntax); `replan(mission, plan,
 trajectory, event) -> ReplanResult`; `replan_artefacts(result, ...) -> dict[str, bytes]`
 (for BUILD_DIR/replan/<event>/); `contingencies(mission, plan, trajectory) ->
-ContingencyTable` (every drone lost at every sortie boundary, assignment only);
+(ContingencyTable, files)` (every drone lost at every sortie boundary, replanned in full or
+checked by the assignment only);
 `load_build(build_dir)`, `replan_files(...)`, `replan_folder(event)` for the CLI.
 """
 
@@ -11,11 +12,17 @@ from __future__ import annotations
 
 from missionc.replan.artefacts import replan_artefacts
 from missionc.replan.build import load_build, replan_files, replan_folder
-from missionc.replan.contingency import ContingencyRow, ContingencyTable, contingencies
+from missionc.replan.contingency import (
+    ContingencyMode,
+    ContingencyRow,
+    ContingencyTable,
+    contingencies,
+)
 from missionc.replan.core import ReplanDiff, ReplanResult, absorb, replan
 from missionc.replan.events import event_name, parse_event
 
 __all__ = [
+    "ContingencyMode",
     "ContingencyRow",
     "ContingencyTable",
     "ReplanDiff",

@@ -285,10 +285,6 @@ def replan(
     `reserve_delay` (s, default T_rs): launch delay of a drone waiting on the ground;
     `unavailable`: drones that take no new work (to replan a replanned build, pass the
     drones lost before: `ReplanResult.lost`)."""
-    from missionc.trajectory.prefix import optimise_with_prefix
-    from missionc.verify import require_verified
-
-    secs: dict[str, float] = {}
     t0 = time.perf_counter()
     applied = apply_event(mission, plan, trajectory, event, reserve_delay=reserve_delay)
     applied, new = absorb(
@@ -299,9 +295,40 @@ def replan(
         time_limit=assign_time_limit,
         unavailable=unavailable,
     )
-    secs["assign"] = time.perf_counter() - t0
+    seconds = time.perf_counter() - t0
     if not new.complete:
         raise _mc601(applied, new)
+    return complete_replan(
+        plan,
+        trajectory,
+        applied,
+        new,
+        settings=settings,
+        verify=verify,
+        unavailable=unavailable,
+        assign_seconds=seconds,
+    )
+
+
+def complete_replan(
+    plan: Plan,
+    trajectory: Trajectory,
+    applied: Applied,
+    new: Reassignment,
+    *,
+    settings: TrajectorySettings | None = None,
+    verify: bool = True,
+    unavailable: Collection[str] = (),
+    assign_seconds: float = 0.0,
+) -> ReplanResult:
+    """The rest of `replan` once the event is applied and its targets reassigned (`new`
+    complete): merge, re-optimise the changed drones after their pins, verify."""
+    from missionc.trajectory.prefix import optimise_with_prefix
+    from missionc.verify import require_verified
+
+    t0 = time.perf_counter() - assign_seconds
+    secs: dict[str, float] = {"assign": assign_seconds}
+    event = applied.event
     plan2 = merge(applied.mission, applied, new, plan)
     m2 = _homes(applied.mission, plan2)
     period = m2.timing.period

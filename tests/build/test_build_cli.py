@@ -106,5 +106,11 @@ def test_contingency_table(tmp_path: Path) -> None:
     r = run_cli("build", str(MOCKUP), "-o", str(tmp_path), "--contingencies")
     assert r.returncode == 0, r.stderr
     assert "contingencies" in r.stdout and "absorbed" in r.stdout
-    table = json.loads((tmp_path / "paper_mockup" / "contingencies.json").read_bytes())
-    assert table
+    folder = tmp_path / "paper_mockup"
+    table = json.loads((folder / "contingencies.json").read_bytes())
+    assert table["mode"] == "replan" and table["all_absorbed"] is True
+    for row in table["rows"]:
+        assert row["outcome"] == "verified"
+        replanned = folder / row["folder"]
+        assert (replanned / "manifest.json").is_file() and (replanned / "replan.json").is_file()
+        assert list(replanned.glob("*/sortie-*.plan"))

@@ -12,7 +12,7 @@ from replan_cases import built
 
 from missionc.diagnostics import MissionError, explain
 from missionc.ir.mission import DroneRole, EventKind, FailureMode
-from missionc.replan import contingencies, parse_event, replan
+from missionc.replan import ContingencyMode, contingencies, parse_event, replan
 
 
 def test_parse_event_forms() -> None:
@@ -74,17 +74,30 @@ def test_mission_file_event_in_flight_home_keeps_the_landing() -> None:
     assert r.diff.retimed == ()
 
 
-def test_contingency_table_of_the_mockup() -> None:
+def test_contingency_table_of_the_mockup_replans_every_loss() -> None:
     m, p, tr = built()
-    tab = contingencies(m, p, tr)
+    tab, files = contingencies(m, p, tr)
     n_sorties = sum(len(dp.sorties) for dp in p.drones)
-    assert len(tab.rows) == n_sorties
+    assert len(tab.rows) == n_sorties and tab.mode is ContingencyMode.REPLAN
     assert tab.all_absorbed  # the reserve d3 covers every single loss at a boundary
     for row in tab.rows:
+        assert row.outcome == "verified" and row.folder is not None
+        assert row.robustness is not None and row.robustness >= m.safety.epsilon
         assert row.finish <= m.timing.horizon and row.takers
+        doc = json.loads(files[f"{row.folder}/replan.json"])
+        assert doc["verdict"]["satisfied"] and doc["event"]["drone"] == row.drone
+        assert any(f.startswith(f"{row.folder}/") and f.endswith(".plan") for f in files)
     doc = json.loads(json.dumps(tab.to_json()))
     assert doc["all_absorbed"] is True and len(doc["rows"]) == n_sorties
     assert "d1" in tab.text() and "sortie 1" in tab.text()
+
+
+def test_contingencies_in_processes_equal_in_process() -> None:
+    m, p, tr = built()
+    one, files_one = contingencies(m, p, tr, mode=ContingencyMode.ASSIGN)
+    two, files_two = contingencies(m, p, tr, mode=ContingencyMode.ASSIGN, jobs=2)
+    assert one.to_json() == two.to_json() and files_one == files_two == {}
+    assert all(r.outcome == "assignment only" for r in one.rows)
 
 
 def test_contingency_table_without_reserve_reports_losses() -> None:
@@ -93,7 +106,12 @@ def test_contingency_table_without_reserve_reports_losses() -> None:
         m, drones=tuple(d for d in m.drones if d.role is not DroneRole.RESERVE)
     )
     traj = dataclasses.replace(tr, drones=tuple(d for d in tr.drones if d.drone != "d3"))
-    tab = contingencies(no_reserve, p, traj)
+    tab, files = contingencies(no_reserve, p, traj)
     first = [r for r in tab.rows if r.before_sortie == 0]
     assert first and all(not r.absorbed and r.remaining > 0 for r in first)
+    assert all(r.outcome == "MC601" and r.folder is None for r in first)
+    assert not any(
+        f.startswith(("contingencies/d1_lost_before_0/", "contingencies/d2_lost_before_0/"))
+        for f in files
+    )
     assert "remain" in tab.text()
