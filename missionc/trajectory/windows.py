@@ -94,26 +94,38 @@ def n_periods(mission: Mission) -> int:
     return index(mission.timing.horizon, mission.timing.period)
 
 
+LANDING_GRID = 25
+"""Points per side of the grid a landing spot is chosen from."""
+
+
 def landing_spot(mission: Mission, drone: Drone, station: str) -> Vec3:
-    """Where the guess lands `drone` in `station`: its pad at its own start station, else the
-    point of the station (on a 5×5 grid, inset) farthest from the other drones' pads there."""
+    """Where `drone` lands in `station`: its pad at its own start station; else the point of
+    a grid over the station (mid-height) whose smaller margin is largest: its distance to
+    the station's sides, and its distance to the other drones' pads there less the planned
+    separation (Γ + 2·autopilot margin). Ties: nearer the centre, then smaller x, then y."""
     if station == drone.start:
         return drone.pad
     box = mission.station(station).box
-    pads = [d.pad for d in mission.drones if d.start == station and d.name != drone.name]
+    pads = np.array(
+        [d.pad[:2] for d in mission.drones if d.start == station and d.name != drone.name],
+        dtype=np.float64,
+    ).reshape(-1, 2)
+    lo, hi = np.asarray(box.lo[:2]), np.asarray(box.hi[:2])
+    u = (np.arange(LANDING_GRID) + 0.5) / LANDING_GRID
+    gx, gy = np.meshgrid(lo[0] + u * (hi[0] - lo[0]), lo[1] + u * (hi[1] - lo[1]), indexing="ij")
+    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    score = np.minimum(pts - lo, hi - pts).min(axis=1)
+    if len(pads):
+        clear = np.linalg.norm(pts[:, None, :] - pads[None, :, :], axis=2).min(axis=1)
+        gamma = mission.safety.separation + 2 * autopilot_margin(mission)
+        score = np.minimum(score, clear - gamma)
+    centre = np.linalg.norm(pts - (lo + hi) / 2, axis=1)
+    best = min(
+        range(len(pts)),
+        key=lambda i: (-round(float(score[i]), 9), round(float(centre[i]), 9), *pts[i]),
+    )
     z = (box.lo[2] + box.hi[2]) / 2
-    best: tuple[float, float, float, Vec3] | None = None
-    for i in range(5):
-        for j in range(5):
-            x = box.lo[0] + (0.2 + 0.15 * i) * (box.hi[0] - box.lo[0])
-            y = box.lo[1] + (0.2 + 0.15 * j) * (box.hi[1] - box.lo[1])
-            clear = min(((x - p[0]) ** 2 + (y - p[1]) ** 2) ** 0.5 for p in pads) if pads else 0.0
-            centre = -(((x - box.center[0]) ** 2 + (y - box.center[1]) ** 2) ** 0.5)
-            key = (clear, centre, -x, (x, y, z))
-            if best is None or key[:3] > best[:3]:
-                best = (key[0], key[1], key[2], (x, y, z))
-    assert best is not None
-    return best[3]
+    return (float(pts[best][0]), float(pts[best][1]), float(z))
 
 
 CLIMB_MARGIN = 0.05
