@@ -2,7 +2,9 @@
 
 `emit_artefacts` returns {relative path: bytes}: per drone and sortie a QGroundControl
 `.plan` and a `QGC WPL 110` `.waypoints` file, per drone `trajectory.csv`, the fleet's
-`trajectory.mcap` and `manifest.json`. It raises `MissionError` with MC501 (the autopilot
+`trajectory.mcap`, the exact plan and trajectory for replanning (`state/plan.json`,
+`state/trajectory.json`, see `missionc.ir.state`) and `manifest.json` (which records the
+sha256 of all the others). It raises `MissionError` with MC501 (the autopilot
 path breaks a safety clause), MC502 (an item the firmware rejects) or MC503 (the waypoint
 tolerance cannot be met) before anything is returned.
 """
@@ -19,6 +21,7 @@ from missionc.emit.trajectory_csv import write_trajectory_csv
 from missionc.emit.wpl import write_wpl
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
+from missionc.ir.state import state_files
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 
@@ -50,6 +53,7 @@ def emit_artefacts(
     out["trajectory.mcap"] = write_mcap(
         mission, plan, verdict, fleet, builds, tool_version=tool_version
     )
+    out.update(state_files(plan, trajectory))
     out["manifest.json"] = write_manifest(
         mission, plan, trajectory, verdict, builds, out, tool_version=tool_version
     )

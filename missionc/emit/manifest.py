@@ -6,7 +6,8 @@ timestamps) valid against `schemas/manifest.schema.json`: the input's sha256, th
 (sorties per drone with targets, stations, times and files), the verification (per
 clause robustness, worst time and drone), the solvers' status and gaps, what the export
 did per sortie (items, waypoints, largest deviation of the autopilot path) and the sha256
-of every other artefact.
+of every other artefact, `state/plan.json` and `state/trajectory.json` included (replanning
+checks them before it trusts the state).
 """
 
 from __future__ import annotations
