@@ -223,15 +223,21 @@ def build(
 
 def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path, str]]:
     """Replan a finished build after each event: a verified build of its own written into
-    `build_dir/replan/<event>/`. Returns (folder, summary) per event."""
-    from missionc.replan import load_build, parse_event, replan_files, replan_folder
+    `build_dir/replan/<event>/`, from the plan and trajectory saved in the build folder
+    (`state/`). Returns (folder, summary) per event; for a folder without saved state (an
+    older build) the plan is computed again and each summary ends with a note saying so."""
+    from missionc.replan import parse_event, replan_files, replan_folder
+    from missionc.replan.build import read_build
 
-    mission, plan, trajectory = load_build(build_dir)
+    b = read_build(build_dir)
     out = []
     for text in event_texts:
-        event = parse_event(text, mission)
-        result, files = replan_files(mission, plan, trajectory, event, tool_version=__version__)
+        event = parse_event(text, b.mission)
+        result, files = replan_files(
+            b.mission, b.plan, b.trajectory, event, tool_version=__version__
+        )
         folder = Path(build_dir) / replan_folder(event)
         write_atomically(folder, files)
-        out.append((folder, result.summary()))
+        summary = result.summary() + (f"\nnote: {b.note}" if b.note else "")
+        out.append((folder, summary))
     return out

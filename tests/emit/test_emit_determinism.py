@@ -40,7 +40,7 @@ def _run(fw: str, seed: str) -> str:
 def test_same_bytes_in_separate_processes() -> None:
     for fw in ("ARDUPILOT", "PX4"):
         a, b = _run(fw, "1"), _run(fw, "4242")
-        assert a == b and a.count("\n") == 10
+        assert a == b and a.count("\n") == 12  # 10 artefacts + state/plan.json, trajectory.json
     m, p, t, v = S.build()
     here = emit_artefacts(m, p, t, v, tool_version="0.1.0")
     lines = [f"{k} {hashlib.sha256(here[k]).hexdigest()}" for k in sorted(here)]
