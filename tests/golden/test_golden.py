@@ -2,14 +2,16 @@
 
 `make golden` (MISSIONC_UPDATE_GOLDEN=1) rewrites the files under tests/golden/<mission>/.
 Text artefacts are compared whole; the MCAP log by its channels, message counts and a digest
-of each channel's messages; dense trajectories by row count and digest (their size would
-drown a review diff). `build_results.json` is excluded: it is the one unstable file.
+of each channel's messages; dense trajectories (`trajectory.csv`, `state/trajectory.json`)
+by row or waypoint count and digest (their size would drown a review diff).
+`build_results.json` is excluded: it is the one unstable file.
 """
 
 from __future__ import annotations
 
 import hashlib
 import io
+import json
 import os
 from pathlib import Path
 
@@ -38,6 +40,11 @@ def canonical_text(rel: str, data: bytes) -> str:
             f"{topic}\t{name}\t{count}\t{digest.hexdigest()[:16]}"
             for topic, (name, count, digest) in sorted(channels.items())
         ]
+        return "\n".join(lines) + "\n"
+    if rel.endswith("state/trajectory.json"):
+        doc = json.loads(data)
+        lines = [f"{d['drone']}\twaypoints\t{len(d['positions'])}" for d in doc["drones"]]
+        lines += [f"period\t{doc['period']}", f"sha256\t{hashlib.sha256(data).hexdigest()}"]
         return "\n".join(lines) + "\n"
     if rel.endswith(".csv"):
         text = data.decode("utf-8")
