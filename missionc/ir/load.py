@@ -35,7 +35,7 @@ class _Bad(Exception):
 
 
 def _fail(where: str, problem: str) -> MissionError:
-    return MissionError([Diagnostic("MC606", f"{where}: {problem}", None, _HINT)])
+    return MissionError([Diagnostic("MC606", f"`{where}`: {problem}", None, _HINT)])
 
 
 @functools.cache

@@ -47,7 +47,11 @@ def _round_trip(m: Mission, p: Plan, tr: Trajectory) -> tuple[Plan, Trajectory]:
 
 @pytest.fixture(scope="module")
 def mockup_build(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return api.build(ROOT / "fixtures" / "paper_mockup.yaml", tmp_path_factory.mktemp("b")).folder
+    """The mock-up built as a user would (relative path: its spans differ from those of the
+    mission `load_build` reloads from the absolute path in build_results.json)."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.chdir(ROOT)
+        return api.build(Path("fixtures/paper_mockup.yaml"), tmp_path_factory.mktemp("b")).folder
 
 
 def test_round_trip_is_exact_on_the_mockup() -> None:
