@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import platform
 import sys
 import time
@@ -92,9 +93,10 @@ class BuildResult:
 
 def _event_replans(
     state: BuildState, ctx: BuildContext
-) -> tuple[dict[str, bytes], list[str], list[Diagnostic]]:
+) -> tuple[dict[str, bytes], list[str], list[Diagnostic], dict[str, object]]:
     """Replan builds for the events of the mission file, under replan/<event>/. A replan that
-    fails is a warning with its diagnostics: the nominal build stands on its own."""
+    fails is a warning with its diagnostics: the nominal build stands on its own. Also the
+    manifest's `replans` section (per event: folder, verdict, or the code that stopped it)."""
     from missionc.diagnostics import Severity
     from missionc.replan import replan_files, replan_folder
 
@@ -102,6 +104,7 @@ def _event_replans(
     files: dict[str, bytes] = {}
     lines: list[str] = []
     warnings: list[Diagnostic] = []
+    section: dict[str, object] = {}
     start = time.perf_counter()
     for event in state.mission.events:
         ctx.progress(f"replan {event.name}")
@@ -114,12 +117,26 @@ def _event_replans(
             warnings.extend(
                 dataclasses.replace(d, severity=Severity.WARNING) for d in exc.diagnostics
             )
+            code = exc.diagnostics[0].code if exc.diagnostics else None
+            section[event.name] = {
+                "folder": None,
+                "satisfied": False,
+                "robustness": None,
+                "code": code,
+            }
             continue
         folder = replan_folder(event)
         files.update({f"{folder}/{rel}": data for rel, data in out.items()})
         lines.append(f"event {event.name}: {result.summary()}")
+        rho = result.verdict.robustness
+        section[event.name] = {
+            "folder": folder,
+            "satisfied": result.verdict.satisfied,
+            "robustness": rho if math.isfinite(rho) else None,
+            "code": None,
+        }
     ctx.timings["replan"] = time.perf_counter() - start
-    return files, lines, warnings
+    return files, lines, warnings, section
 
 
 def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
@@ -184,12 +201,13 @@ def build(
     files.update(_ir_files(state, emit))
     replans: list[str] = []
     warnings: list[Diagnostic] = []
+    later: dict[str, bytes] = {}  # files decided after the manifest: hashed into it below
+    sections: dict[str, object] = {}
     if events and state.mission.events:
-        extra, replans, warnings = _event_replans(state, ctx)
-        files.update(extra)
+        extra, replans, warnings, sections["replans"] = _event_replans(state, ctx)
+        later.update(extra)
     table_text = None
     if contingencies:
-        from missionc.emit.canonical import canonical_json
         from missionc.replan import ContingencyMode
         from missionc.replan import contingencies as contingency_table
 
@@ -209,8 +227,15 @@ def build(
         )
         ctx.timings["contingencies"] = time.perf_counter() - start
         table_text = table.text()
-        files.update(replans_files)
-        files["contingencies.json"] = canonical_json(table.to_json(), indent=2)
+        later.update(replans_files)
+        sections["contingencies"] = table.to_json()
+    if later or sections:
+        from missionc.emit.manifest import extend_manifest
+
+        files["manifest.json"] = extend_manifest(
+            files["manifest.json"], sections=sections, files=later
+        )
+        files.update(later)
     results = {
         "mission": state.mission.name,
         "source": str(Path(path).resolve()),

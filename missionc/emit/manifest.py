@@ -7,12 +7,15 @@ timestamps) valid against `schemas/manifest.schema.json`: the input's sha256, th
 clause robustness, worst time and drone), the solvers' status and gaps, what the export
 did per sortie (items, waypoints, largest deviation of the autopilot path) and the sha256
 of every other artefact, `state/plan.json` and `state/trajectory.json` included (replanning
-checks them before it trusts the state).
+checks them before it trusts the state). `extend_manifest` adds what is decided after the
+build itself: a replan's event and changes, the replans of the mission file's events, the
+contingency table, and the sha256 of their files.
 """
 
 from __future__ import annotations
 
 import hashlib
+import json
 import math
 from collections.abc import Mapping
 
@@ -174,4 +177,25 @@ def write_manifest(
     doc = manifest_document(
         mission, plan, trajectory, verdict, builds, artefacts, tool_version=tool_version
     )
+    return canonical_json(doc, indent=2)
+
+
+def extend_manifest(
+    manifest: bytes,
+    *,
+    sections: Mapping[str, object] | None = None,
+    files: Mapping[str, bytes] | None = None,
+) -> bytes:
+    """`manifest` (canonical bytes from `write_manifest`) with top-level `sections` added
+    (`replan`, `replans`, `contingencies`) and the sha256 of `files` (paths relative to the
+    build folder, written after the manifest) added to `artefacts`. Canonical again: parsing
+    and re-writing canonical JSON gives the same bytes, so the result depends only on the
+    inputs."""
+    doc = json.loads(manifest)
+    for key, value in (sections or {}).items():
+        if key in doc:
+            raise ValueError(f"the manifest already has a section `{key}`")
+        doc[key] = value
+    for path, data in sorted((files or {}).items()):
+        doc["artefacts"][path] = hashlib.sha256(data).hexdigest()
     return canonical_json(doc, indent=2)

@@ -5,7 +5,8 @@ the replanned mission, plan, trajectory and verdict (so the MCAP log shows the o
 up to the event, whose trajectory prefix is the original one, and the new plan after it),
 plus `replan.json`: the event, the fleet state at the event, what changed, which MAVLink
 files are new (sorties that take off at or after the event: the ones to upload) and the new
-verdict. Deterministic: no timings in it.
+verdict. The manifest gains a `replan` section (the event and what it changed) and the
+sha256 of replan.json. Deterministic: no timings in it.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from typing import Any
 
 from missionc.emit import emit_artefacts
 from missionc.emit.canonical import canonical_json
-from missionc.emit.manifest import sortie_paths
+from missionc.emit.manifest import extend_manifest, sortie_paths
 from missionc.ir.mission import Event
 from missionc.replan.core import ReplanResult
 
@@ -76,5 +77,14 @@ def replan_artefacts(r: ReplanResult, *, tool_version: str) -> dict[str, bytes]:
     """Every artefact of the replanned build plus replan.json. Raises MissionError
     (MC501–MC503) like `emit_artefacts`."""
     files = emit_artefacts(r.mission, r.plan, r.trajectory, r.verdict, tool_version=tool_version)
-    files["replan.json"] = canonical_json(replan_document(r, files), indent=2)
+    doc = replan_document(r, files)
+    files["replan.json"] = canonical_json(doc, indent=2)
+    section = {
+        k: doc[k] for k in ("event", "time_s", "left_over", "diff", "upload", "already_flown")
+    }
+    files["manifest.json"] = extend_manifest(
+        files["manifest.json"],
+        sections={"replan": section},
+        files={"replan.json": files["replan.json"]},
+    )
     return dict(sorted(files.items()))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import shutil
 from pathlib import Path
@@ -107,10 +108,47 @@ def test_contingency_table(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     assert "contingencies" in r.stdout and "absorbed" in r.stdout
     folder = tmp_path / "paper_mockup"
-    table = json.loads((folder / "contingencies.json").read_bytes())
+    manifest = json.loads((folder / "manifest.json").read_bytes())
+    table = manifest["contingencies"]
     assert table["mode"] == "replan" and table["all_absorbed"] is True
     for row in table["rows"]:
         assert row["outcome"] == "verified"
         replanned = folder / row["folder"]
         assert (replanned / "manifest.json").is_file() and (replanned / "replan.json").is_file()
         assert list(replanned.glob("*/sortie-*.plan"))
+        sha = hashlib.sha256((replanned / "manifest.json").read_bytes()).hexdigest()
+        assert manifest["artefacts"][f"{row['folder']}/manifest.json"] == sha
+
+
+def _valid_manifest(data: bytes) -> dict[str, object]:
+    import jsonschema
+
+    schema = json.loads((ROOT / "schemas" / "manifest.schema.json").read_text())
+    doc = json.loads(data)
+    jsonschema.validate(doc, schema)
+    assert isinstance(doc, dict)
+    return doc
+
+
+def test_manifest_records_the_event_replans(mockup_build: Path) -> None:
+    manifest = _valid_manifest((mockup_build / "manifest.json").read_bytes())
+    replans = manifest["replans"]
+    assert isinstance(replans, dict) and set(replans) == {"d1_lost"}
+    entry = replans["d1_lost"]
+    assert entry["satisfied"] is True and entry["code"] is None
+    sub = mockup_build / entry["folder"]
+    artefacts = manifest["artefacts"]
+    assert isinstance(artefacts, dict)
+    for p in sub.rglob("*"):
+        if p.is_file():  # every file of the replan is hashed in the build's manifest
+            rel = str(p.relative_to(mockup_build))
+            assert artefacts[rel] == hashlib.sha256(p.read_bytes()).hexdigest(), rel
+    inner = _valid_manifest((sub / "manifest.json").read_bytes())
+    record = inner["replan"]
+    assert isinstance(record, dict)
+    assert record["event"]["name"] == "d1_lost" and record["diff"]["reassigned"]
+    assert all(f.endswith((".plan", ".waypoints")) for f in record["upload"])
+    replan_json = (sub / "replan.json").read_bytes()
+    inner_artefacts = inner["artefacts"]
+    assert isinstance(inner_artefacts, dict)
+    assert inner_artefacts["replan.json"] == hashlib.sha256(replan_json).hexdigest()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import subprocess
 import sys
@@ -101,3 +102,17 @@ def test_dropping_linear_samples_keeps_the_safety_verdict() -> None:
         for name, path in flown.items():
             back = np.column_stack([np.interp(fleet.times, t_k, p_k[name][:, a]) for a in range(3)])
             assert np.max(np.abs(back - path)) < 1e-6
+
+
+def test_extending_a_manifest_with_nothing_keeps_its_bytes() -> None:
+    from missionc.emit.canonical import canonical_json
+    from missionc.emit.manifest import extend_manifest
+
+    doc = {"artefacts": {"a": "0" * 64}, "plan": {"x": 1.25, "y": 1e-6, "z": [0.1, 2.0, None]}}
+    raw = canonical_json(doc, indent=2)
+    assert extend_manifest(raw) == raw
+    more = extend_manifest(raw, sections={"replans": {}}, files={"b/c.json": b"{}"})
+    assert json.loads(more)["replans"] == {} and set(json.loads(more)["artefacts"]) == {
+        "a",
+        "b/c.json",
+    }

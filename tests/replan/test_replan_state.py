@@ -205,7 +205,12 @@ def test_build_and_replan_command_give_the_same_replan(mockup_build: Path, tmp_p
     cli_files = _files(folder)
     assert sorted(cli_files) == sorted(built_files)
     differ = [k for k in cli_files if cli_files[k] != built_files[k]]
-    assert differ == ["replan.json"]  # it names the event: d1_lost, or one made from the text
+    # both name the event: d1_lost, or one made from the text; the manifest hashes replan.json
+    assert sorted(differ) == ["manifest.json", "replan.json"]
     a, b = json.loads(cli_files["replan.json"]), json.loads(built_files["replan.json"])
     assert a["event"].pop("name") != b["event"].pop("name")
+    assert a == b
+    a, b = json.loads(cli_files["manifest.json"]), json.loads(built_files["manifest.json"])
+    assert a["replan"]["event"].pop("name") != b["replan"]["event"].pop("name")
+    assert a["artefacts"].pop("replan.json") != b["artefacts"].pop("replan.json")
     assert a == b
