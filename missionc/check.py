@@ -201,7 +201,7 @@ def resolve(
     drones: list[Drone] = []
     for i, d in enumerate(data["drones"]):
         p = ("drones", i)
-        drone = _drone(c, d, p, stations, station_names, home_names, names, broken)
+        drone = _drone(c, d, p, stations, station_names, home_names, names, broken, timing)
         if declare(d["name"], p) and drone is not None:
             drones.append(drone)
     _check_pads(c, drones, safety)
@@ -472,6 +472,7 @@ def _drone(
     home_names: set[str],
     names: dict[str, Span],
     broken: set[str],
+    timing: Timing,
 ) -> Drone | None:
     ok = True
     start = d["start"]
@@ -515,6 +516,17 @@ def _drone(
                 hint="a zero limit forbids motion on that axis",
             )
             ok = False
+    ready = c.q(d.get("available_from"), Dim.TIME, (*p, "available_from"), 0.0)
+    if not 0 <= ready < timing.horizon:
+        c.sink.error(
+            "MC208",
+            f"drone `{d['name']}` is available from {ready:g} s, outside the horizon "
+            f"[0, {timing.horizon:g}) s",
+            c.span((*p, "available_from")),
+            hint="`available_from` is a time on the mission clock, 0 or more and before "
+            "`timing.horizon`",
+        )
+        ok = False
     if not ok:
         return None
     st = next(s for s in stations if s.name == start)
@@ -530,7 +542,9 @@ def _drone(
             )
             return None
     role = DroneRole(d.get("role", "active"))
-    return Drone(d["name"], start, home, capacity, v_max, a_max, pad, role, c.span(p))
+    return Drone(
+        d["name"], start, home, capacity, v_max, a_max, pad, role, c.span(p), available_from=ready
+    )
 
 
 def _check_pads(c: _Ctx, drones: list[Drone], safety: Safety) -> None:
@@ -664,7 +678,8 @@ def _check_horizon(
     timing: Timing,
     mission: str,
 ) -> None:
-    """MC209: a target no active drone can reach, hold and leave to a station within T_N."""
+    """MC209: a target no active drone can reach, hold and leave to a station within T_N
+    (counting from the drone's `available_from`)."""
     active = [d for d in drones if d.role is DroneRole.ACTIVE] or drones
     worst: tuple[float, Target | None] = (0.0, None)
     for t in targets:
@@ -675,14 +690,15 @@ def _check_horizon(
             back = min(
                 kinematics.leg_time(centre, s.box.center, d.v_max, d.a_max) for s in stations
             )
-            best = min(best, go + timing.t_install + back)
+            best = min(best, d.available_from + go + timing.t_install + back)
         if best > worst[0]:
             worst = (best, t)
     need, target = worst
     if target is not None and need > timing.horizon:
+        late = "wait until a drone is available, " if any(d.available_from for d in active) else ""
         c.sink.error(
             "MC209",
-            f"target `{target.name}` needs at least {need:.1f} s (fly there, "
+            f"target `{target.name}` needs at least {need:.1f} s ({late}fly there, "
             f"install, fly to a station) but the horizon is {timing.horizon:g} s",
             c.span(("timing", "horizon")),
             hint=f"raise `timing.horizon` to more than {math.ceil(need)} s or move a "

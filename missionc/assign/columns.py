@@ -6,8 +6,11 @@ the sparse matrix, bounds and costs of the master problem, and the reduced costs
 (trip, drone) pair from row duals.
 
 Rows: cover_j (= 1), flow_{d,node} (out − in = [node = start] − [node = home]),
-used_d (w_d − Σ x ≤ 0), span_d (Σ (τ + R) x − R w_d − M ≤ 0), and with a balance bound
-L_d = Σ dist x and L_d − L_e − σ ≤ balance for active drones d ≠ e.
+used_d (w_d − Σ x ≤ 0), span_d (Σ (τ + R) x + (r_d − R) w_d − M ≤ 0), with a balance bound
+L_d = Σ dist x and L_d − L_e − σ ≤ balance for active drones d ≠ e, and for each drone with a
+ready time r_d > 0 (its first take-off, periods) ready_d (Σ (τ + R) x − (H − r_d + R) w_d ≤ 0):
+it works within H − r_d, and w_d = 1 as soon as it flies, so that span_d counts r_d. Drones
+ready at 0 have no ready row (w_d = 1 when it flies is then optimal anyway).
 Columns: x_{r,d} binary, w_d binary, M ∈ [0, horizon] (periods), L_d ≥ 0, σ ≥ 0, and the
 LP-only cover slacks art_j with a large cost.
 Objective: Σ dist x (+ penalty σ), or, when `makespan`, the integer M alone (periods): the
@@ -72,6 +75,8 @@ class Layout:
     """Trip cost = its time plus a refill (the fleet's total work), for makespan bounds."""
     connect: bool = True
     """Add connectivity cuts (each drone's sorties chain from its start station)."""
+    ready: tuple[int, ...] = ()
+    """Per drone its first take-off (periods); empty when every drone is ready at 0."""
     cache: dict[object, NDArray[np.int64] | NDArray[np.bool_]] = field(default_factory=dict)
     cuts: list[tuple[int, int, float]] = field(default_factory=list)
     """Rounded capacity cuts: (first rank, last rank, k): at least k trips touch the targets
@@ -101,9 +106,26 @@ class Layout:
         return [(a, b) for a in self.active for b in self.active if a != b]
 
     @property
-    def r_cuts(self) -> int:
+    def late(self) -> tuple[int, ...]:
+        """The drones with a ready time after 0 (each has a ready row)."""
+        return tuple(d for d, r in enumerate(self.ready) if r > 0)
+
+    @property
+    def r_ready(self) -> int:
         extra = self.n_drones + len(self.bal_pairs) if self.balance is not None else 0
         return self.r_len + extra
+
+    def ready_row(self, d: int) -> int | None:
+        """The ready row of drone d (None when it is ready at 0)."""
+        late = self.late
+        return self.r_ready + late.index(d) if d in late else None
+
+    def ready_of(self, d: int) -> int:
+        return self.ready[d] if self.ready else 0
+
+    @property
+    def r_cuts(self) -> int:
+        return self.r_ready + len(self.late)
 
     @property
     def n_rows(self) -> int:
@@ -164,6 +186,10 @@ class Layout:
         if self.balance is not None:
             rows.append(self.r_len + d)
             vals.append(-float(p.dist[r]))
+        ready = self.ready_row(d)
+        if ready is not None:
+            rows.append(ready)
+            vals.append(float(p.time[d, r] + g.refill))
         ranks = [int(g.rank[j]) for j in p.targets[r] if j >= 0]
         for k, (a, b, _) in enumerate(self.cuts):
             if any(a <= x <= b for x in ranks):
@@ -175,17 +201,14 @@ class Layout:
         """(name, rows, coefs, cost, lower, upper, integer) of w_d, M, L_d, σ."""
         out: list[tuple[str, list[int], list[float], float, float, float, bool]] = []
         for d in range(self.n_drones):
-            out.append(
-                (
-                    f"w[{d}]",
-                    [self.r_used + d, self.r_span + d],
-                    [1.0, -float(self.geo.refill)],
-                    0.0,
-                    0.0,
-                    1.0,
-                    True,
-                )
-            )
+            rows, vals = [self.r_used + d, self.r_span + d], [1.0, -float(self.geo.refill)]
+            ready = self.ready_row(d)
+            if ready is not None:
+                r_d = self.ready_of(d)
+                vals[1] += float(r_d)
+                rows.append(ready)
+                vals.append(-float(self.geo.horizon - r_d + self.geo.refill))
+            out.append((f"w[{d}]", rows, vals, 0.0, 0.0, 1.0, True))
         out.append(
             (
                 "M",
@@ -233,6 +256,9 @@ class Layout:
         rc -= np.where(p.start != p.end, mu[p.start] - mu[p.end], 0.0)
         rc += y[self.r_used + d]
         rc -= (p.time[d] + g.refill) * y[self.r_span + d]
+        ready = self.ready_row(d)
+        if ready is not None:
+            rc -= (p.time[d] + g.refill) * y[ready]
         if self.balance is not None:
             rc += p.dist * y[self.r_len + d]
         for k, (a, b, _) in enumerate(self.cuts):

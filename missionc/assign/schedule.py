@@ -4,7 +4,8 @@ Input: the Mission, its `Geometry`, the pool (with ferries) and the master's cho
 per drone. Output: the `DronePlan`s: each drone's trips ordered into a chain of sorties from
 its start station to its home (an Eulerian path of its trip multigraph, built with
 Hierholzer's algorithm; edges taken in line order, then by index, for determinism), timed in
-whole periods: take off at the end of the previous refill (t = 0 for the first), fly each
+whole periods: take off at the end of the previous refill (the drone's ready time, 0 by
+default, for the first), fly each
 leg in its rounded leg time, hold each target for T_ins, land, refill for T_rs when another
 sortie follows.
 """
@@ -61,7 +62,7 @@ def drone_plans(
         order = chain(
             geo, pool, chosen[d] if d < len(chosen) else (), int(geo.start[d]), int(geo.home[d])
         )
-        t = 0
+        t = int(geo.ready[d])
         sorties: list[Sortie] = []
         for k, r in enumerate(order):
             s, e = int(pool.start[r]), int(pool.end[r])

@@ -11,6 +11,10 @@ makespan), then the shortest total distance among the plans of that makespan.
 
 Reserve drones first get no target: only when no plan of the active drones fits the horizon
 is the problem solved again with the reserves allowed to work.
+
+A drone with `available_from` > 0 takes off first at that time rounded up to the period
+(`Geometry.ready`): it works within the rest of the horizon and the makespan counts its
+waiting time.
 """
 
 from __future__ import annotations
@@ -52,14 +56,18 @@ def layout(
     mission: Mission, geo: Geometry, pool: TripPool, *, reserves: bool, makespan: bool | None = None
 ) -> Layout:
     """The master layout; trips with targets are usable by active drones (and reserves when
-    `reserves`) within their capacity; ferries by every drone; home ends only by their owner."""
+    `reserves`) within their capacity; ferries by every drone; home ends only by their owner;
+    a drone ready at r_d uses no trip longer than H − r_d."""
     n_drones = len(mission.drones)
     usable = np.zeros((n_drones, len(pool)), dtype=bool)
     n_st = geo.n_stations
+    late = bool(np.any(geo.ready > 0))
     for d, drone in enumerate(mission.drones):
         works = drone.role is DroneRole.ACTIVE or reserves
         ok = (pool.size <= drone.capacity) & ((pool.size == 0) | works)
         ok &= (pool.end < n_st) | (pool.end == geo.home[d])
+        if late:
+            ok &= pool.time[d] <= geo.horizon - int(geo.ready[d])
         usable[d] = ok
     if makespan is None:
         makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
@@ -75,25 +83,33 @@ def layout(
         balance=mission.objective.balance,
         active=active,
         usable=usable,
+        ready=tuple(int(r) for r in geo.ready) if late else (),
     )
 
 
 def _unreachable(mission: Mission, geo: Geometry, sink: DiagnosticSink) -> None:
-    """MC302 for each target no drone can serve in one sortie start → target → home."""
+    """MC302 for each target no drone can serve in one sortie start → target → home, from
+    its ready time."""
+    period = mission.timing.period
     for j, tgt in enumerate(mission.targets):
-        best = None
+        best: tuple[int, int] | None = None
         for d in range(len(mission.drones)):
             s, h = int(geo.start[d]), int(geo.home[d])
             t = int(geo.t_st[d][s, j]) + geo.install + int(geo.t_tn[d][j, h])
-            best = t if best is None else min(best, t)
-        if best is None or best > geo.horizon:
-            need = "no drone" if best is None else f"{best * mission.timing.period:g} s"
+            r = int(geo.ready[d])
+            if best is None or r + t < sum(best):
+                best = (r, t)
+        if best is None or sum(best) > geo.horizon:
+            need = "no drone" if best is None else f"{best[1] * period:g} s"
+            if best is not None and best[0]:
+                need += f" after its drone is available at {best[0] * period:g} s"
             sink.error(
                 "MC302",
                 f"target `{tgt.name}` cannot be reached and left within the horizon "
                 f"({mission.timing.horizon:g} s): the quickest single sortie takes {need}",
                 tgt.span,
-                hint="move a station closer, raise the drones' limits or the horizon",
+                hint="move a station closer, raise the drones' limits or the horizon"
+                + (", or make the drones available earlier" if best and best[0] else ""),
             )
 
 
@@ -136,6 +152,9 @@ def _over_horizon(
         if np.isfinite(res.bound):
             notes.append(f"no plan can finish before {res.bound * period:g} s")
         span = mission.drone(worst.drone).span
+        wait = int(geo.ready[mission.drones.index(mission.drone(worst.drone))]) * period
+        if wait:
+            notes.append(f"drone `{worst.drone}` takes off no earlier than {wait:g} s")
         j_worst = max(
             range(len(mission.targets)),
             key=lambda j: (
@@ -218,7 +237,7 @@ def _makespan_bound(
         single = max(
             single,
             min(
-                int(geo.t_st[d][s, j]) + geo.install + int(geo.t_tn[d][j, e])
+                int(geo.ready[d]) + int(geo.t_st[d][s, j]) + geo.install + int(geo.t_tn[d][j, e])
                 for d in range(len(mission.drones))
                 for s in range(geo.n_stations)
                 for e in range(len(geo.node_names))
@@ -228,15 +247,34 @@ def _makespan_bound(
     agg = selection_layout(mission, geo, pool, reserves=reserves)
     agg = dataclasses.replace(agg, time_cost=True, cuts=[], cache={})
     _, work, _, converged, _ = column_generation(agg, until=until)
-    fleet = sum(1 for d in mission.drones if d.role is DroneRole.ACTIVE or reserves)
+    ready = sorted(
+        int(geo.ready[d])
+        for d, dr in enumerate(mission.drones)
+        if dr.role is DroneRole.ACTIVE or reserves
+    )
+    fleet = len(ready)
     if converged and np.isfinite(work) and fleet:
-        best = max(best, float(np.ceil((work - geo.refill * fleet) / fleet - 1e-6)))
+        best = max(best, _share_bound(work, geo.refill, ready))
     if len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT and time.monotonic() < until:
         lay = layout(mission, geo, pool, reserves=reserves, makespan=True)
         _, value, _, converged, _ = column_generation(lay, until=until)
         if converged:
             best = max(best, float(np.ceil(value - 1e-6)))
     return best
+
+
+def _share_bound(work: float, refill: int, ready: list[int]) -> float:
+    """The least makespan M at which drones ready at `ready` (sorted) can do `work` (Σ of
+    trip time + refill): Σ over the drones ready by M of (M − r + refill) ≥ work, the least M
+    over the first k drones being max(r_k, ⌈(work + Σ r − k·refill) / k⌉)."""
+    if not any(ready):
+        fleet = len(ready)
+        return float(np.ceil((work - refill * fleet) / fleet - 1e-6))
+    best = np.inf
+    for k in range(1, len(ready) + 1):
+        m = np.ceil((work + sum(ready[:k]) - refill * k) / k - 1e-6)
+        best = min(best, max(float(ready[k - 1]), float(m)))
+    return float(best)
 
 
 def _two_stage(
@@ -279,7 +317,11 @@ def _two_stage(
             bound = min(sel.bound, dist) if sel.certified else 0.0
             return Outcome(listed, dist, bound, "time_limit", "two-stage+list", sel.n_columns)
         span = max(
-            (sum(int(pool.time[d, r]) + geo.refill for r in per) - geo.refill if per else 0)
+            (
+                int(geo.ready[d]) + sum(int(pool.time[d, r]) + geo.refill for r in per) - geo.refill
+                if per
+                else 0
+            )
             for d, per in enumerate(listed)
         )
         period = mission.timing.period

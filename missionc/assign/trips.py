@@ -42,7 +42,8 @@ class Geometry:
     (n, n), `tn` target→node (n, K), `sn` station→node (S, K). Per drone d the same four in
     periods (`t_st[d]` ...), where legs leaving the drone's start station take the longer of
     the leg from the centre and from the drone's pad. `pad_st` (D, n) and `pad_sn` (D, K)
-    are the lengths of first take-offs from the pads."""
+    are the lengths of first take-offs from the pads. `ready` (D,) is each drone's earliest
+    first take-off in periods (its `available_from` rounded up)."""
 
     node_names: tuple[str, ...]
     n_stations: int
@@ -65,6 +66,7 @@ class Geometry:
     home: IntArray
     capacity: IntArray
     tables: tuple[LegTable, ...]
+    ready: IntArray
 
 
 def _rank(mission: Mission, centres: FloatArray) -> IntArray:
@@ -150,6 +152,10 @@ def geometry(mission: Mission) -> Geometry:
         home=home,
         capacity=np.array([d.capacity for d in mission.drones], dtype=np.int64),
         tables=(st_tab, tt_tab, tn_tab, sn_tab, pt_tab, pn_tab),
+        ready=np.array(
+            [math.ceil(d.available_from / tm.period - 1e-9) for d in mission.drones],
+            dtype=np.int64,
+        ),
     )
 
 

@@ -3,9 +3,9 @@
 Input: Mission, Geometry, pool (with ferries). Output: layouts for
 1. selection: one aggregated "fleet" that may fly any trip (the quickest drone's time, the
    largest capacity), with the fleet's net station supply as flow and the fleet's total
-   working time as its horizon. Its optimum is a lower bound on the total distance of any
-   plan (every plan projects onto a selection of the same distance), without the symmetry
-   of identical drones;
+   working time (each drone from its ready time) as its horizon. Its optimum is a lower
+   bound on the total distance of any plan (every plan projects onto a selection of the
+   same distance), without the symmetry of identical drones;
 2. assignment: the per-drone master restricted to the selected target sets (between any
    stations) and the ferries.
 """
@@ -34,6 +34,7 @@ def selection_layout(mission: Mission, geo: Geometry, pool: TripPool, *, reserve
     agg_time = pool.time[fleet].min(axis=0, keepdims=True) if fleet else pool.time[:1]
     agg_pool = dataclasses.replace(pool, time=agg_time)
     horizon = len(fleet) * geo.horizon + max(0, len(fleet) - 1) * geo.refill
+    horizon -= sum(int(geo.ready[d]) for d in fleet)
     agg_geo = dataclasses.replace(geo, horizon=int(horizon), start=geo.start[:1], home=geo.home[:1])
     usable = (pool.size <= cap) & ((pool.end < geo.n_stations) | np.isin(pool.end, sorted(homes)))
     return Layout(
@@ -98,13 +99,13 @@ def list_schedule(
     mission: Mission, geo: Geometry, pool: TripPool, trips: tuple[int, ...], *, reserves: bool
 ) -> tuple[tuple[int, ...], ...] | None:
     """A feasible assignment without a solver: trips longest first, each to the drone that
-    would finish it (and get home) earliest, ferrying between stations when the trip starts
-    elsewhere. None when the horizon is exceeded."""
+    would finish it (and get home) earliest, from its ready time, ferrying between stations
+    when the trip starts elsewhere. None when the horizon is exceeded."""
     n_drones = len(mission.drones)
     ferry: dict[tuple[int, int], int] = {}
     for r in np.nonzero(pool.size == 0)[0].tolist():
         ferry.setdefault((int(pool.start[r]), int(pool.end[r])), r)
-    load = [0] * n_drones
+    load = [int(r) for r in geo.ready]
     here = [int(x) for x in geo.start]
     per: list[list[int]] = [[] for _ in range(n_drones)]
 

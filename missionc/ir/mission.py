@@ -110,7 +110,9 @@ class DroneRole(enum.Enum):
 @dataclass(frozen=True, slots=True)
 class Drone:
     """A multirotor. `start` and `home` name a station and a home region (or station);
-    `pad` is where it stands at t = 0 (inside the start station; its centre by default)."""
+    `pad` is where it stands at t = 0 (inside the start station; its centre by default).
+    `available_from` (s, mission clock) is the earliest time of its first take-off; the
+    assignment rounds it up to a multiple of the period."""
 
     name: str
     start: str
@@ -121,10 +123,13 @@ class Drone:
     pad: Vec3
     role: DroneRole = DroneRole.ACTIVE
     span: Span = NO_SPAN
+    available_from: float = 0.0
 
     def __post_init__(self) -> None:
         if self.capacity < 1:
             raise ValueError("capacity must be at least 1")
+        if self.available_from < 0:
+            raise ValueError("available_from must not be negative")
         if min(self.v_max) <= 0 or min(self.a_max) <= 0:
             raise ValueError("velocity and acceleration limits must be positive")
 
