@@ -8,8 +8,7 @@ other drones keep their plans and take more work after their last landing; `repl
 next try pooling every sortie not yet started, which `wide=True` adds). Feasibility only:
 the assignment is solved, the trajectories are not (a replan may still fail in the
 trajectory stage, which the table does not show). A row says who takes over and when the
-last sortie lands (the first set of drones, in ready order, that can take the work; not
-necessarily the quickest), or how many targets would remain. Text for the terminal, JSON for the
+last sortie lands, or how many targets would remain. Text for the terminal, JSON for the
 manifest.
 """
 
@@ -135,7 +134,6 @@ def contingencies(
                 time_limit=time_limit,
                 partial=partial,
                 wide=wide,
-                first_fit=True,
             )
             kept_finish = max((p.finish for p in applied.kept), default=0.0)
             rows.append(

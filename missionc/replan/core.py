@@ -149,15 +149,13 @@ def absorb(
     time_limit: float = 10.0,
     partial: bool = True,
     wide: bool = True,
-    first_fit: bool = False,
     unavailable: Collection[str] = (),
 ) -> tuple[Applied, Reassignment]:
     """Reassign the left-over targets: first with every other drone's plan kept (new sorties
     after its last landing); when that cannot place them all, with every sortie that takes
     off at or after the event pooled too (`repool`). With `partial`, an incomplete answer
     holds the best partial plan found (fewest targets unplaced). Without `wide`, only the
-    first step is tried; `first_fit` is passed to `reassign`. Drones in `unavailable` (lost
-    in an earlier event) take no work."""
+    first step is tried. Drones in `unavailable` (lost in an earlier event) take no work."""
 
     def usable(a: Applied) -> Applied:
         keep = tuple(c for c in a.candidates if c.drone not in unavailable)
@@ -179,7 +177,6 @@ def absorb(
             pooled.candidates,
             time_limit=time_limit,
             partial=partial,
-            first_fit=first_fit,
         )
         if broad.complete:
             return pooled, broad

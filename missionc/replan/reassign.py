@@ -5,15 +5,13 @@ station and pad it takes off from and the time it is ready (a multiple of T). Ou
 `Reassignment`: new sorties per drone on the mission clock, or the largest share of the
 targets that fits (MC601 is reported by the caller).
 
-Method: the assignment stage (`missionc.assign.assign`) runs on a sub-mission of the
-remaining targets in which every candidate is an active drone starting at rest at its pad.
-The assignment has no per-drone ready time, so the candidates are taken in order of ready
-time and, for each k, the first k of them solve the sub-mission with the horizon
-T_N − (ready time of the k-th); each drone's sorties are then shifted by its own ready time
-(so every sortie fits the horizon). Adding a drone that is ready earlier never hurts at a
-given horizon, so these k prefixes are the only candidate sets to try; the plan that finishes
-first wins (ties: fewer drones). This is conservative: a drone ready early is planned as if
-the horizon were that of the latest drone of its set.
+Method: the assignment stage (`missionc.assign.assign`) runs once on a sub-mission of the
+remaining targets over the whole horizon, in which every candidate is an active drone at rest
+at its pad, available from its ready time (`Drone.available_from`): each drone is planned
+with the part of the horizon it really has, and its sorties are already on the mission clock.
+A candidate that stands at a station other than its home and gets no target is left there
+(its ferry home is dropped: its day ends at that station). When the targets do not all fit,
+the largest leading share (line order) that does is found by bisection, one solve per step.
 """
 
 from __future__ import annotations
@@ -24,7 +22,7 @@ from dataclasses import dataclass
 
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import DroneRole, Mission, Vec3
-from missionc.ir.plan import Plan, Sortie, Visit
+from missionc.ir.plan import Plan, Sortie
 
 
 @dataclass(frozen=True, slots=True)
@@ -63,11 +61,16 @@ class Reassignment:
 def sub_mission(
     mission: Mission, targets: Sequence[str], candidates: Sequence[Candidate], horizon: float
 ) -> Mission:
-    """The mission of the remaining targets flown by the candidates from rest at time 0."""
+    """The mission of the remaining targets flown by the candidates, each from rest at its
+    pad, available from its ready time."""
     keep = set(targets)
     drones = tuple(
         dataclasses.replace(
-            mission.drone(c.drone), start=c.station, pad=c.pad, role=DroneRole.ACTIVE
+            mission.drone(c.drone),
+            start=c.station,
+            pad=c.pad,
+            role=DroneRole.ACTIVE,
+            available_from=c.ready,
         )
         for c in candidates
     )
@@ -82,29 +85,20 @@ def sub_mission(
     )
 
 
-def _shift(s: Sortie, dt: float) -> Sortie:
-    return dataclasses.replace(
-        s,
-        takeoff=s.takeoff + dt,
-        land=s.land + dt,
-        refill_end=s.refill_end + dt,
-        visits=tuple(Visit(v.target, v.start + dt, v.end + dt) for v in s.visits),
-    )
-
-
-def _try(
+def _solve(
     mission: Mission,
     targets: Sequence[str],
-    chosen: Sequence[Candidate],
+    candidates: Sequence[Candidate],
     time_limit: float,
 ) -> tuple[tuple[tuple[str, tuple[Sortie, ...]], ...], float] | None:
-    """Sorties per drone (shifted) and the finish, or None when the sub-mission has no plan."""
+    """Sorties per candidate (mission clock) and the time the last one lands, or None when
+    the sub-mission has no plan."""
     from missionc.assign import assign
 
-    horizon = mission.timing.horizon - max(c.ready for c in chosen)
-    if horizon <= 0:
+    chosen = [c for c in candidates if c.ready < mission.timing.horizon]
+    if not chosen:
         return None
-    sub = sub_mission(mission, targets, chosen, horizon)
+    sub = sub_mission(mission, targets, chosen, mission.timing.horizon)
     try:
         plan: Plan = assign(sub, time_limit=time_limit)
     except MissionError:
@@ -112,11 +106,11 @@ def _try(
     out = []
     finish = 0.0
     for c in chosen:
-        ss = tuple(_shift(s, c.ready) for s in plan.drone_plan(c.drone).sorties)
+        ss = plan.drone_plan(c.drone).sorties
+        if not any(s.visits for s in ss):
+            ss = ()  # no target: it stays where it stands
         if ss:
             finish = max(finish, ss[-1].land)
-            if ss[-1].land > mission.timing.horizon + 1e-9:
-                return None
         out.append((c.drone, ss))
     return tuple(out), finish
 
@@ -128,27 +122,16 @@ def reassign(
     *,
     time_limit: float = 10.0,
     partial: bool = True,
-    first_fit: bool = False,
 ) -> Reassignment:
-    """Place `targets` on the candidates (see the module docstring). When no candidate set
-    places them all and `partial`, the largest leading share (line order) that fits is
-    returned with the rest in `unplaced`. With `first_fit`, the first candidate set (in ready
-    order) that places them all is taken, not the one that finishes first (fewer solves)."""
+    """Place `targets` on the candidates (see the module docstring). When they do not all fit
+    and `partial`, the largest leading share (line order) that fits is returned with the rest
+    in `unplaced`."""
     order = sorted(candidates, key=lambda c: (c.ready, c.drone))
     ordered_targets = [t.name for t in mission.targets if t.name in set(targets)]
     if not ordered_targets:
         return Reassignment((), (), (), 0.0, 0)
-    solves = 0
-    best: tuple[tuple[tuple[str, tuple[Sortie, ...]], ...], float] | None = None
-    for k in range(1, len(order) + 1):
-        if k < len(order) and order[k].ready == order[k - 1].ready:
-            continue  # the next prefix has the same horizon and one drone more
-        solves += 1
-        got = _try(mission, ordered_targets, order[:k], time_limit)
-        if got is not None and (best is None or got[1] < best[1] - 1e-9):
-            best = got
-            if first_fit:
-                break
+    solves = 1
+    best = _solve(mission, ordered_targets, order, time_limit)
     if best is not None:
         return Reassignment(best[0], tuple(ordered_targets), (), best[1], solves)
     if not partial or not order:
@@ -158,11 +141,7 @@ def reassign(
     while hi - lo > 1:
         mid = (lo + hi) // 2
         solves += 1
-        got = None
-        for k in range(len(order), 0, -1):
-            got = _try(mission, ordered_targets[:mid], order[:k], time_limit)
-            if got is not None:
-                break
+        got = _solve(mission, ordered_targets[:mid], order, time_limit)
         if got is not None:
             lo, found = mid, got
         else:
