@@ -10,8 +10,10 @@ remaining targets over the whole horizon, in which every candidate is an active 
 at its pad, available from its ready time (`Drone.available_from`): each drone is planned
 with the part of the horizon it really has, and its sorties are already on the mission clock.
 A candidate that stands at a station other than its home and gets no target is left there
-(its ferry home is dropped: its day ends at that station). When the targets do not all fit,
-the largest leading share (line order) that does is found by bisection, one solve per step.
+(its ferry home is dropped: its day ends at that station); since that ferry counted in the
+makespan the solve minimised, the targets are then solved once more without such drones and
+the plan that finishes first is kept. When the targets do not all fit, the largest leading
+share (line order) that does is found by bisection.
 """
 
 from __future__ import annotations
@@ -85,14 +87,18 @@ def sub_mission(
     )
 
 
+Placed = tuple[tuple[tuple[str, tuple[Sortie, ...]], ...], float]
+"""Sorties per drone (mission clock) and the time the last one lands."""
+
+
 def _solve(
     mission: Mission,
     targets: Sequence[str],
     candidates: Sequence[Candidate],
     time_limit: float,
-) -> tuple[tuple[tuple[str, tuple[Sortie, ...]], ...], float] | None:
-    """Sorties per candidate (mission clock) and the time the last one lands, or None when
-    the sub-mission has no plan."""
+) -> tuple[Placed, tuple[str, ...]] | None:
+    """The sorties placing `targets` on the candidates and the drones whose ferry home (their
+    only flight) was dropped, or None when the sub-mission has no plan."""
     from missionc.assign import assign
 
     chosen = [c for c in candidates if c.ready < mission.timing.horizon]
@@ -104,15 +110,31 @@ def _solve(
     except MissionError:
         return None
     out = []
+    idle: list[str] = []
     finish = 0.0
     for c in chosen:
         ss = plan.drone_plan(c.drone).sorties
-        if not any(s.visits for s in ss):
+        if ss and not any(s.visits for s in ss):
             ss = ()  # no target: it stays where it stands
+            idle.append(c.drone)
         if ss:
             finish = max(finish, ss[-1].land)
         out.append((c.drone, ss))
-    return tuple(out), finish
+    return (tuple(out), finish), tuple(idle)
+
+
+def _place(
+    mission: Mission, targets: Sequence[str], order: Sequence[Candidate], time_limit: float
+) -> tuple[Placed | None, int]:
+    """The best placement of `targets` (see the module docstring) and the solves it took."""
+    got = _solve(mission, targets, order, time_limit)
+    if got is None or not got[1]:
+        return (got[0] if got else None), 1
+    rest = [c for c in order if c.drone not in got[1]]
+    again = _solve(mission, targets, rest, time_limit) if rest else None
+    if again is not None and again[0][1] < got[0][1] - 1e-9:
+        return again[0], 2
+    return got[0], 2
 
 
 def reassign(
@@ -130,18 +152,17 @@ def reassign(
     ordered_targets = [t.name for t in mission.targets if t.name in set(targets)]
     if not ordered_targets:
         return Reassignment((), (), (), 0.0, 0)
-    solves = 1
-    best = _solve(mission, ordered_targets, order, time_limit)
+    best, solves = _place(mission, ordered_targets, order, time_limit)
     if best is not None:
         return Reassignment(best[0], tuple(ordered_targets), (), best[1], solves)
     if not partial or not order:
         return Reassignment((), (), tuple(ordered_targets), 0.0, solves)
     lo, hi = 0, len(ordered_targets)  # lo: a count known to fit (0 always does)
-    found: tuple[tuple[tuple[str, tuple[Sortie, ...]], ...], float] = ((), 0.0)
+    found: Placed = ((), 0.0)
     while hi - lo > 1:
         mid = (lo + hi) // 2
-        solves += 1
-        got = _solve(mission, ordered_targets[:mid], order, time_limit)
+        got, n = _place(mission, ordered_targets[:mid], order, time_limit)
+        solves += n
         if got is not None:
             lo, found = mid, got
         else:

@@ -103,3 +103,17 @@ def test_partial_share_with_ready_times() -> None:
     assert r.placed == ("t0", "t1") and r.unplaced == ("t2",)
     assert not r.of("l") and len(r.of("e")) == 2
     assert not reassign(m, targets, cands, time_limit=10.0, partial=False).placed
+
+
+def test_idle_candidate_away_from_home_stays_there() -> None:
+    """A candidate standing at another station than its home and not needed gets no sortie
+    (not even a ferry home), and the others finish as early as without it."""
+    base = _mission(120.0)
+    rs2 = Station("rs2", Box((28.0, -9.0, 0.0), (32.0, -5.0, 1.0)))
+    m = dataclasses.replace(base, stations=(*base.stations, rs2), targets=base.targets[:1])
+    far = Candidate("l", "rs2", (30.0, -7.0, 0.5), 20.0)
+    r = reassign(m, ["t0"], [Candidate("e", "rs1", PAD_E, 0.0), far], time_limit=10.0)
+    assert r.complete and not r.of("l")
+    alone = reassign(m, ["t0"], [Candidate("e", "rs1", PAD_E, 0.0)], time_limit=10.0)
+    assert r.finish == alone.finish == alone.of("e")[-1].land
+    assert r.solves == 2 and alone.solves == 1
