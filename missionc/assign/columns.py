@@ -117,6 +117,8 @@ class Layout:
 
     def ready_row(self, d: int) -> int | None:
         """The ready row of drone d (None when it is ready at 0)."""
+        if not self.ready:
+            return None
         late = self.late
         return self.r_ready + late.index(d) if d in late else None
 
