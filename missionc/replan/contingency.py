@@ -182,7 +182,6 @@ def _row(task: _Task) -> tuple[ContingencyRow, dict[str, bytes]]:
         time_limit=time_limit,
         partial=full,
         wide=full,
-        first_fit=not full,
     )
     kept_finish = max((p.finish for p in applied.kept), default=0.0)
     row = ContingencyRow(
