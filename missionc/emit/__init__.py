@@ -29,9 +29,17 @@ __all__ = ["emit_artefacts"]
 
 
 def emit_artefacts(
-    mission: Mission, plan: Plan, trajectory: Trajectory, verdict: Verdict, *, tool_version: str
+    mission: Mission,
+    plan: Plan,
+    trajectory: Trajectory,
+    verdict: Verdict,
+    *,
+    tool_version: str,
+    resume_at: float | None = None,
 ) -> dict[str, bytes]:
-    """Every artefact of a build, keyed by its path relative to the output folder.
+    """Every artefact of a build, keyed by its path relative to the output folder. With
+    `resume_at` (a replan's event time), the manifest says for each sortie in flight then
+    when and at which item a new upload of its mission picks it up.
 
     Pure: the same inputs give the same bytes. Raises `MissionError` (MC501–MC503)."""
     profile = profile_for(mission.export.firmware)
@@ -55,6 +63,14 @@ def emit_artefacts(
     )
     out.update(state_files(plan, trajectory))
     out["manifest.json"] = write_manifest(
-        mission, plan, trajectory, verdict, builds, out, tool_version=tool_version
+        mission,
+        plan,
+        trajectory,
+        verdict,
+        builds,
+        out,
+        tool_version=tool_version,
+        resume_at=resume_at,
+        home_row=profile.home_row,
     )
     return dict(sorted(out.items()))

@@ -48,14 +48,24 @@ def manifest_document(
     artefacts: Mapping[str, bytes],
     *,
     tool_version: str,
+    resume_at: float | None = None,
+    home_row: bool = False,
 ) -> dict[str, object]:
-    """The manifest as a JSON-ready dict."""
+    """The manifest as a JSON-ready dict. With `resume_at`, a sortie in flight then records
+    where a new upload of its mission picks it up (`export.resume`: from when, and the
+    sequence number of the item to make current, counting the home row when the firmware
+    has one)."""
     drones: dict[str, object] = {}
     for dp in sorted(plan.drones, key=lambda p: p.drone):
         sorties = []
         for s in sorted(dp.sorties, key=lambda s: s.index):
             plan_file, wpl_file = sortie_paths(dp.drone, s.index)
             b = builds.get((dp.drone, s.index))
+            resume: dict[str, object] | None = None
+            if b is not None and resume_at is not None and s.takeoff < resume_at < s.land:
+                point = b.mission.resume_point(resume_at)
+                if point is not None:
+                    resume = {"after": point[0], "seq": point[1] + (1 if home_row else 0)}
             sorties.append(
                 {
                     "index": s.index,
@@ -79,6 +89,7 @@ def manifest_document(
                         "max_deviation": b.max_deviation,
                         "max_deviation_time": b.deviation_time,
                         "sortie_deviation": b.sortie_deviation,
+                        "resume": resume,
                     },
                 }
             )
@@ -172,10 +183,20 @@ def write_manifest(
     artefacts: Mapping[str, bytes],
     *,
     tool_version: str,
+    resume_at: float | None = None,
+    home_row: bool = False,
 ) -> bytes:
-    """The bytes of `manifest.json`."""
+    """The bytes of `manifest.json` (see `manifest_document`)."""
     doc = manifest_document(
-        mission, plan, trajectory, verdict, builds, artefacts, tool_version=tool_version
+        mission,
+        plan,
+        trajectory,
+        verdict,
+        builds,
+        artefacts,
+        tool_version=tool_version,
+        resume_at=resume_at,
+        home_row=home_row,
     )
     return canonical_json(doc, indent=2)
 

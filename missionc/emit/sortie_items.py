@@ -49,10 +49,31 @@ class SortieMission:
     items: tuple[MissionItem, ...]
     flown: SortiePath
     start_time: float
+    starts: tuple[float, ...] = ()
+    """Per item, the mission time the autopilot makes it current (a waypoint: when it leaves
+    the one before; an action after a hold: when the hold ends)."""
 
     @property
     def waypoint_count(self) -> int:
         return sum(1 for it in self.items if it.command == Cmd.NAV_WAYPOINT)
+
+    def resume_point(self, t: float) -> tuple[float, int] | None:
+        """Where to pick this mission up in flight at t with a new upload: (when, index of
+        the item to make current, in `items`). A hold in progress at t is finished first, so
+        `when` is its end then; the release that ends a hold by `when` has been done by the
+        mission flown so far, so it is never the item resumed (it would drop the next
+        diverter). None when no item starts at or after `when`."""
+        when = t
+        for node in self.flown.nodes:
+            if node.kind is NodeKind.HOLD and node.time <= t < node.depart:
+                when = node.depart
+        for i, (item, start) in enumerate(zip(self.items, self.starts, strict=True)):
+            if start < when - 1e-9:
+                continue
+            if item.command == Cmd.DO_GRIPPER and start <= when + 1e-9:
+                continue
+            return when, i
+        return None
 
 
 def sortie_start(mission: Mission, sortie: Sortie, previous: Sortie | None) -> float:
@@ -99,35 +120,47 @@ def build_sortie(
         )
 
     items: list[MissionItem] = []
+    starts: list[float] = []
+
+    def add(item: MissionItem, start: float) -> None:
+        items.append(item)
+        starts.append(start)
+
     wait = round(sortie.takeoff - start_time, HOLD_DECIMALS)
     if exp.nav_delay and wait > 0:
-        items.append(
-            _delay_item(wait, f"wait for take-off at t = {sortie.takeoff:g} s", drone_span)
+        add(
+            _delay_item(wait, f"wait for take-off at t = {sortie.takeoff:g} s", drone_span),
+            start_time,
         )
     nodes = flown.nodes
-    items.append(nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"))
+    add(nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"), sortie.takeoff)
     climb_wait = round(nodes[1].hold, HOLD_DECIMALS)
     if climb_wait > 0:  # NAV_TAKEOFF has no hold parameter
-        items.append(_delay_item(climb_wait, f"wait {climb_wait:g} s after take-off", drone_span))
+        add(
+            _delay_item(climb_wait, f"wait {climb_wait:g} s after take-off", drone_span),
+            nodes[1].time,
+        )
     speeds = flown.leg_speeds()
     speed_now: float | None = None
     for i in range(2, len(nodes)):
         node = nodes[i]
+        leave = nodes[i - 1].depart  # the autopilot heads for node i from then on
         if node.kind is NodeKind.LAND:
-            items.append(nav(Cmd.NAV_LAND, i, 0.0, f"land at {sortie.end_station}"))
+            add(nav(Cmd.NAV_LAND, i, 0.0, f"land at {sortie.end_station}"), leave)
             break
         if node.kind is NodeKind.DESCENT:  # part of NAV_LAND's descent
             continue
         speed = round(max(speeds[i - 2], 0.0), SPEED_DECIMALS)
         if speed > 0 and speed != speed_now:
-            items.append(
+            add(
                 MissionItem(
                     int(Cmd.DO_CHANGE_SPEED),
                     int(Frame.MISSION),
                     (SPEED_TYPE_GROUND, speed, -1.0, 0.0),
                     what=f"speed {speed:g} m/s",
                     span=drone_span,
-                )
+                ),
+                leave,
             )
             speed_now = speed
         hold = round(node.hold, HOLD_DECIMALS)
@@ -136,23 +169,24 @@ def build_sortie(
         delay = profile.whole_second_holds and hold != math.floor(hold)
         p1 = 0.0 if delay else hold
         if node.kind is NodeKind.HOLD:
-            items.append(nav(Cmd.NAV_WAYPOINT, i, p1, f"hold at {node.target}", node.target))
+            add(nav(Cmd.NAV_WAYPOINT, i, p1, f"hold at {node.target}", node.target), leave)
             if delay:
-                items.append(_delay_item(hold, f"hold at {node.target}", drone_span))
-            items.append(
+                add(_delay_item(hold, f"hold at {node.target}", drone_span), node.time)
+            add(
                 MissionItem(
                     int(Cmd.DO_GRIPPER),
                     int(Frame.MISSION),
                     (1.0, GRIPPER_RELEASE, 0.0, 0.0),
                     what=f"release a diverter at {node.target}",
                     span=mission.target(node.target).span if node.target else drone_span,
-                )
+                ),
+                node.depart,
             )
         else:
             what = "above the landing spot" if node.kind is NodeKind.PRELAND else "waypoint"
-            items.append(nav(Cmd.NAV_WAYPOINT, i, p1, what))
+            add(nav(Cmd.NAV_WAYPOINT, i, p1, what), leave)
             if delay:
-                items.append(_delay_item(hold, f"wait {hold:g} s", drone_span))
+                add(_delay_item(hold, f"wait {hold:g} s", drone_span), node.time)
     return SortieMission(
         drone=sortie.drone,
         sortie=sortie.index,
@@ -162,6 +196,7 @@ def build_sortie(
         items=tuple(items),
         flown=flown,
         start_time=start_time,
+        starts=tuple(starts),
     )
 
 

@@ -80,3 +80,28 @@ def test_without_stations_moves_starts_and_homes_to_the_nearest_open_station() -
     assert [s.name for s in m2.stations] == ["rs2"]
     assert {d.start for d in m2.drones} == {"rs2"} and {d.home for d in m2.drones} == {"rs2"}
     assert without_stations(m, ()) is m
+
+
+@pytest.mark.parametrize("t", [60.0, 76.0])  # before the first install; in the middle of it
+def test_a_redirected_flight_says_how_to_resume_it(t: float) -> None:
+    import json
+
+    from missionc import __version__
+    from missionc.replan import replan_artefacts
+
+    m, p, tr = built()
+    r = replan(m, p, tr, parse_event(f"station_closed rs1 {t:g}", m))
+    files = replan_artefacts(r, tool_version=__version__)
+    doc = json.loads(files["replan.json"])
+    [d1] = [x for x in doc["in_flight"] if x["drone"] == "d1"]
+    assert d1["action"] == "upload" and "d1/sortie-1.waypoints" in d1["files"]
+    resume = d1["resume"]
+    visits = r.plan.drone_plan("d1").sorties[1].visits
+    hold = [v for v in visits if v.start <= t < v.end]
+    assert resume["after"] == (hold[0].end if hold else t)
+    rows = [line.split("\t") for line in files["d1/sortie-1.waypoints"].decode().splitlines()[1:]]
+    assert int(rows[resume["seq"]][0]) == resume["seq"]
+    releases = sum(1 for row in rows[resume["seq"] :] if row[3] == "211")  # DO_GRIPPER
+    assert releases == sum(1 for v in visits if v.start >= resume["after"])
+    # the drones whose flight did not change keep flying their mission
+    assert all(x["action"] == "keep" for x in doc["in_flight"] if x["drone"] != "d1")
