@@ -174,6 +174,7 @@ def _row(task: _Task) -> tuple[ContingencyRow, dict[str, bytes]]:
     mission, plan, trajectory, index, ev, mode, reserve_delay, time_limit, tool_version = task
     full = mode is ContingencyMode.REPLAN
     applied = apply_event(mission, plan, trajectory, ev, reserve_delay=reserve_delay)
+    left = len(applied.targets)  # the lost drone's (a wide replan may move more)
     applied, new = absorb(
         mission,
         trajectory,
@@ -188,7 +189,7 @@ def _row(task: _Task) -> tuple[ContingencyRow, dict[str, bytes]]:
         drone=str(ev.drone),
         before_sortie=index,
         time=ev.time,
-        left_over=len(applied.targets),
+        left_over=left,
         absorbed=new.complete,
         remaining=len(new.unplaced),
         finish=max(kept_finish, new.finish),
