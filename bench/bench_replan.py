@@ -5,6 +5,8 @@
   while d1 flies towards it; target < 2 s each.
 - line_1span as shipped (three drones, no reserve): d1 lost between two installations of
   its last sortie, and station rs1 closing; target < 30 s.
+- `missionc replan BUILD_DIR` end to end on a built folder (state read back, replan, files
+  written) for the mid-sortie failure of each.
 - the contingency table of each: full replans (one process, then two) and assignment only.
 The base builds (assign + optimise) are not timed. Writes bench/results/replan.json, .md.
 """
@@ -12,10 +14,12 @@ The base builds (assign + optimise) are not timed. Writes bench/results/replan.j
 from __future__ import annotations
 
 import json
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
+from missionc import api
 from missionc.assign import assign
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
@@ -56,6 +60,22 @@ def case(m: Mission, p: Plan, tr: Trajectory, label: str, text: str) -> dict[str
     }
 
 
+def command(name: str, text: str) -> dict[str, Any]:
+    """`missionc replan BUILD_DIR --event TEXT` as the crew runs it (api.replan: read the
+    build folder's state, replan, verify, write the artefacts), after an untimed build."""
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = api.build(FIXTURES / f"{name}.yaml", tmp).folder
+        t0 = time.perf_counter()
+        [(_, summary)] = api.replan(folder, [text])
+        secs = time.perf_counter() - t0
+    return {
+        "case": f"{name} `missionc replan` end to end",
+        "event": text,
+        "seconds": round(secs, 3),
+        "verified": "NOT verified" not in summary,
+    }
+
+
 def table(m: Mission, p: Plan, tr: Trajectory, mode: ContingencyMode, jobs: int) -> Any:
     t0 = time.perf_counter()
     tab, files = contingencies(m, p, tr, mode=mode, jobs=jobs)
@@ -68,6 +88,7 @@ def main() -> None:
     tables: dict[str, Any] = {}
     text_tables: list[str] = []
     bases: dict[str, float] = {}
+    commands: list[dict[str, Any]] = []
     for name in ("paper_mockup", "line_1span"):
         m, p, tr, bases[name] = build((FIXTURES / f"{name}.yaml").read_text(), f"{name}.yaml")
         d1 = p.drone_plan("d1").sorties
@@ -82,6 +103,7 @@ def main() -> None:
             rows.append(case(m, p, tr, f"{name} between installs", f"d1 fails at {mid:g}"))
             closing = (last.takeoff + last.visits[0].start) / 2
         rows.append(case(m, p, tr, f"{name} station closes", f"station_closed rs1 {closing:g}"))
+        commands.append(command(name, rows[-2]["event"]))
         for mode, jobs in (
             (ContingencyMode.REPLAN, 1),
             (ContingencyMode.REPLAN, 2),
@@ -96,6 +118,7 @@ def main() -> None:
         "targets_s": {"paper_mockup": 2.0, "line_1span": 30.0},
         "base_build_s": {k: round(v, 2) for k, v in bases.items()},
         "replans": rows,
+        "commands": commands,
         "contingencies": tables,
     }
     (RESULTS / "replan.json").write_text(json.dumps(doc, indent=2, sort_keys=True) + "\n")
@@ -106,6 +129,9 @@ def main() -> None:
             f"| {r['case']} | `{r['event']}` | {r['seconds']:.2f} | {r['robustness_m']:.3f} | "
             f"{', '.join(r['reassigned'])} |"
         )
+    md += ["", "| command | event | s | verified |", "|---|---|---|---|"]
+    for c in commands:
+        md.append(f"| {c['case']} | `{c['event']}` | {c['seconds']:.2f} | {c['verified']} |")
     md += [
         "",
         "## Contingencies",
