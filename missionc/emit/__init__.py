@@ -11,6 +11,8 @@ tolerance cannot be met) before anything is returned.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+
 from missionc.diagnostics import MissionError
 from missionc.emit.autopilot import build_sorties, check_flown, flown_positions, sample_fleet
 from missionc.emit.firmware import profile_for
@@ -36,10 +38,13 @@ def emit_artefacts(
     *,
     tool_version: str,
     resume_at: float | None = None,
+    notes: Sequence[tuple[float, str]] = (),
+    metadata: Mapping[str, str] | None = None,
 ) -> dict[str, bytes]:
     """Every artefact of a build, keyed by its path relative to the output folder. With
     `resume_at` (a replan's event time), the manifest says for each sortie in flight then
-    when and at which item a new upload of its mission picks it up.
+    when and at which item a new upload of its mission picks it up; `notes` and `metadata` go
+    into the MCAP log (see `write_mcap`).
 
     Pure: the same inputs give the same bytes. Raises `MissionError` (MC501–MC503)."""
     profile = profile_for(mission.export.firmware)
@@ -59,7 +64,14 @@ def emit_artefacts(
     for name, s in sorted(fleet.drones.items()):
         out[f"{name}/trajectory.csv"] = write_trajectory_csv(fleet.times, s.pos, s.vel, s.acc)
     out["trajectory.mcap"] = write_mcap(
-        mission, plan, verdict, fleet, builds, tool_version=tool_version
+        mission,
+        plan,
+        verdict,
+        fleet,
+        builds,
+        tool_version=tool_version,
+        notes=notes,
+        metadata=metadata,
     )
     out.update(state_files(plan, trajectory))
     out["manifest.json"] = write_manifest(

@@ -9,7 +9,8 @@ bytes of `trajectory.mcap`, JSON messages with JSON Schemas:
   (foxglove.LocationFix) and `/drones/<d>/state` (missionc.DroneState) every period T;
 - `/robustness` (missionc.Robustness, every T): per `always` clause, the robustness of its
   body at that instant (the STL core's exact evaluator; see `margins.py`);
-- `/events` (foxglove.Log): take-off, install, refill, landing, and each clause's worst point.
+- `/events` (foxglove.Log): take-off, install, refill, landing, each clause's worst point and,
+  in a replanned build, the event and what it changed (a warning at the event's time).
 
 Log times are nanoseconds of the mission clock (t = 0 at the epoch). Same input, same bytes:
 LZ4 compression, fixed library string, canonical JSON, messages sorted by (time, topic), no
@@ -22,7 +23,7 @@ import io
 import json
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -320,9 +321,15 @@ def write_mcap(
     builds: Mapping[tuple[str, int], SortieBuild],
     *,
     tool_version: str,
+    notes: Sequence[tuple[float, str]] = (),
+    metadata: Mapping[str, str] | None = None,
 ) -> bytes:
-    """The bytes of `trajectory.mcap`."""
+    """The bytes of `trajectory.mcap`. `notes` (time, text) are logged on `/events` as
+    warnings (a replan's event and what it changed); `metadata` becomes a `missionc.replan`
+    metadata record."""
     msgs = _messages(mission, plan, verdict, fleet, builds)
+    src = os.path.basename(mission.source_file)
+    msgs.extend(_log(t, LOG_WARNING, text, "replan", 0, src) for t, text in notes)
     msgs.sort()
     topics: dict[str, str] = {
         "/scene": "foxglove.SceneUpdate",
@@ -363,5 +370,7 @@ def write_mcap(
             "clock": "mission time; t = 0 at the epoch",
         },
     )
+    if metadata:
+        writer.add_metadata("missionc.replan", dict(sorted(metadata.items())))
     writer.finish()  # type: ignore[no-untyped-call]
     return buf.getvalue()

@@ -96,8 +96,23 @@ def replan_document(r: ReplanResult, files: dict[str, bytes]) -> dict[str, Any]:
 def replan_artefacts(r: ReplanResult, *, tool_version: str) -> dict[str, bytes]:
     """Every artefact of the replanned build plus replan.json. Raises MissionError
     (MC501–MC503) like `emit_artefacts`."""
+    e = r.event
+    notes = [(r.time, line.strip()) for line in r.summary().splitlines() if line.strip()]
     files = emit_artefacts(
-        r.mission, r.plan, r.trajectory, r.verdict, tool_version=tool_version, resume_at=r.time
+        r.mission,
+        r.plan,
+        r.trajectory,
+        r.verdict,
+        tool_version=tool_version,
+        resume_at=r.time,
+        notes=notes,
+        metadata={
+            "event": e.name,
+            "kind": e.kind.value,
+            "time_s": f"{r.time:g}",
+            "subject": e.drone or e.target or e.station or "",
+            "lost": ",".join(r.lost),
+        },
     )
     doc = replan_document(r, files)
     files["replan.json"] = canonical_json(doc, indent=2)

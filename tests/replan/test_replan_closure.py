@@ -105,3 +105,30 @@ def test_a_redirected_flight_says_how_to_resume_it(t: float) -> None:
     assert releases == sum(1 for v in visits if v.start >= resume["after"])
     # the drones whose flight did not change keep flying their mission
     assert all(x["action"] == "keep" for x in doc["in_flight"] if x["drone"] != "d1")
+
+
+def test_the_replan_log_shows_the_event() -> None:
+    import io
+
+    from mcap.reader import make_reader
+
+    from missionc import __version__
+    from missionc.replan import replan_artefacts
+
+    m, p, tr = built()
+    r = replan(m, p, tr, parse_event("station_closed rs1 60", m))
+    files = replan_artefacts(r, tool_version=__version__)
+    reader = make_reader(io.BytesIO(files["trajectory.mcap"]))
+    logs = [
+        (msg.log_time, msg.data.decode())
+        for _, ch, msg in reader.iter_messages(topics=["/events"])
+        if b'"replan"' in msg.data
+    ]
+    assert logs and all(t == 60 * 10**9 for t, _ in logs)
+    assert any("station_closed" in text for _, text in logs)
+    meta = {
+        m.name: m.metadata
+        for m in make_reader(io.BytesIO(files["trajectory.mcap"])).iter_metadata()
+    }
+    assert meta["missionc.replan"]["kind"] == "station_closed"
+    assert meta["missionc.replan"]["subject"] == "rs1"

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
+import io
 import json
 import shutil
 from pathlib import Path
@@ -187,6 +188,18 @@ def test_a_folder_without_state_falls_back_to_computing_and_says_so(
     assert summary.splitlines()[-1].startswith("note: ")
 
 
+def _messages(mcap: bytes) -> list[tuple[str, int, bytes]]:
+    """Every message of an MCAP log but the replan's event notes."""
+    from mcap.reader import make_reader
+
+    reader = make_reader(io.BytesIO(mcap))
+    return [
+        (ch.topic, msg.log_time, msg.data)
+        for _, ch, msg in reader.iter_messages(log_time_order=True)
+        if b'"name":"replan"' not in msg.data
+    ]
+
+
 def test_build_and_replan_command_give_the_same_replan(mockup_build: Path, tmp_path: Path) -> None:
     """The replan `missionc build` made for the mission file's event d1_lost (from the plan
     in memory) and the ones made from the build folder are the same bytes."""
@@ -205,12 +218,15 @@ def test_build_and_replan_command_give_the_same_replan(mockup_build: Path, tmp_p
     cli_files = _files(folder)
     assert sorted(cli_files) == sorted(built_files)
     differ = [k for k in cli_files if cli_files[k] != built_files[k]]
-    # both name the event: d1_lost, or one made from the text; the manifest hashes replan.json
-    assert sorted(differ) == ["manifest.json", "replan.json"]
+    # both name the event (d1_lost, or one made from the text): replan.json, the MCAP log's
+    # event notes, and the manifest (which also hashes the two)
+    assert sorted(differ) == ["manifest.json", "replan.json", "trajectory.mcap"]
+    assert _messages(cli_files["trajectory.mcap"]) == _messages(built_files["trajectory.mcap"])
     a, b = json.loads(cli_files["replan.json"]), json.loads(built_files["replan.json"])
     assert a["event"].pop("name") != b["event"].pop("name")
     assert a == b
     a, b = json.loads(cli_files["manifest.json"]), json.loads(built_files["manifest.json"])
     assert a["replan"]["event"].pop("name") != b["replan"]["event"].pop("name")
     assert a["artefacts"].pop("replan.json") != b["artefacts"].pop("replan.json")
+    assert a["artefacts"].pop("trajectory.mcap") != b["artefacts"].pop("trajectory.mcap")
     assert a == b
