@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 import sys
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -56,7 +56,10 @@ def assign_options(fn: F) -> F:
     )(fn)
 
 
-def _print_diagnostics(diags: Sequence[Diagnostic], fmt: str) -> None:
+def _print_diagnostics(
+    diags: Sequence[Diagnostic], fmt: str, texts: Mapping[str, str] | None = None
+) -> None:
+    """Render `diags`; `texts` gives the text of pseudo-files (a command-line event)."""
     if not diags:
         return
     if fmt == "json":
@@ -64,7 +67,7 @@ def _print_diagnostics(diags: Sequence[Diagnostic], fmt: str) -> None:
     elif fmt == "github":
         click.echo(render_github(diags))
     else:
-        sources: dict[str, str] = {}
+        sources: dict[str, str] = dict(texts or {})
         for d in diags:
             if d.span and d.span.file not in sources:
                 try:
@@ -74,12 +77,12 @@ def _print_diagnostics(diags: Sequence[Diagnostic], fmt: str) -> None:
         click.echo(render_human(diags, sources), err=True)
 
 
-def _run(fmt: str, fn: Callable[[], int]) -> None:
+def _run(fmt: str, fn: Callable[[], int], texts: Mapping[str, str] | None = None) -> None:
     """Run a command body, mapping MissionError to exit 1 and anything else to exit 2."""
     try:
         code = fn()
     except MissionError as exc:
-        _print_diagnostics(exc.diagnostics, fmt)
+        _print_diagnostics(exc.diagnostics, fmt, texts)
         n = sum(1 for d in exc.diagnostics if d.severity.value == "error")
         if fmt == "human":
             click.echo(f"{n} error(s)", err=True)
@@ -322,7 +325,8 @@ def replan(build_dir: str, events: tuple[str, ...], fmt: str) -> None:
             click.echo(f"{summary}\n  artefacts in {folder}/")
         return 0
 
-    _run(fmt, body)
+    # one event: its diagnostics quote it (`--event:1:COL`, the text and a caret)
+    _run(fmt, body, {"--event": events[0]} if len(events) == 1 else None)
 
 
 @main.command(name="explain")

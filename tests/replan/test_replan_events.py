@@ -115,3 +115,18 @@ def test_contingency_table_without_reserve_reports_losses() -> None:
         for f in files
     )
     assert "remain" in tab.text()
+
+
+def test_command_line_event_errors_point_at_the_word() -> None:
+    m, _, _ = built()
+    with pytest.raises(MissionError) as err:
+        parse_event("d1 fails at soon", m)
+    d = err.value.diagnostics[0]
+    assert d.code == "MC603" and d.span is not None
+    assert (d.span.file, d.span.line, d.span.column, d.span.end_column) == ("--event", 1, 13, 17)
+    with pytest.raises(MissionError) as err:
+        parse_event("station_closed rs9 10 s", m)
+    d = err.value.diagnostics[0]
+    assert d.code == "MC604" and d.span is not None and d.span.column == 16
+    e = parse_event("drone_delay d2 30 s 10", m)
+    assert (e.time, e.delay, e.span.file, e.span.end_column) == (30.0, 10.0, "--event", 23)
