@@ -25,7 +25,6 @@ import math
 import os
 from collections.abc import Mapping, Sequence
 from functools import cache
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -40,11 +39,11 @@ from missionc.emit.scene import FRAME, scene, stamp
 from missionc.ir.mission import Box, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.verdict import Verdict
+from missionc.resources import SCHEMA_DIR
 from missionc.stl.signals import payload_signal
 
 FloatArray = NDArray[np.float64]
 
-SCHEMA_DIR = Path(__file__).resolve().parents[2] / "schemas"
 LIBRARY = "missionc"
 
 SCHEMAS = {

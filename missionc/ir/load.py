@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import functools
 import json
-from pathlib import Path
 from typing import Any
 
 import jsonschema
@@ -21,8 +20,8 @@ from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.mission import Mission, ObjectiveKind, Vec3
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.ir.trajectory import DroneTrajectory, SolverReport, Trajectory
+from missionc.resources import SCHEMA_DIR
 
-SCHEMA_DIR = Path(__file__).resolve().parents[2] / "schemas"
 PLAN_SCHEMA = "plan-state.schema.json"
 TRAJECTORY_SCHEMA = "trajectory-state.schema.json"
 

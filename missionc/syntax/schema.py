@@ -8,16 +8,14 @@ from __future__ import annotations
 
 import functools
 import json
-from pathlib import Path as FsPath
 from typing import Any
 
 import jsonschema
 
 from missionc.diagnostics import Diagnostic, did_you_mean
+from missionc.resources import SCHEMA_DIR
 from missionc.syntax.units import UNITS, Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
-
-SCHEMA_DIR = FsPath(__file__).resolve().parent.parent.parent / "schemas"
 
 _QUANTITY_REFS = {
     "#/$defs/length": Dim.LENGTH,
