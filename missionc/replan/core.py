@@ -192,6 +192,15 @@ def absorb(
     return applied, narrow
 
 
+def replanned_mission(applied: Applied, plan: Plan) -> Mission:
+    """The mission of the build replanned after `applied.event` with `plan` (its Plan over
+    the whole horizon): the mission as the event leaves it (`apply_event`: a LAND_HERE
+    landing site, a failed drone's new home), and every drone whose `plan` now ends at
+    another station than its home ending its day there. `replan` and the reading of a
+    replanned build folder both use it, so the two give the same Mission."""
+    return _homes(applied.mission, plan)
+
+
 def _homes(mission: Mission, plan: Plan) -> Mission:
     """A drone whose plan now ends at another station than its home ends its day there."""
     ends = {p.drone: p.sorties[-1].end_station for p in plan.drones if p.sorties}
@@ -328,7 +337,7 @@ def complete_replan(
     secs: dict[str, float] = {"assign": assign_seconds}
     event = applied.event
     plan2 = merge(applied.mission, applied, new, plan)
-    m2 = _homes(applied.mission, plan2)
+    m2 = replanned_mission(applied, plan2)
     period = m2.timing.period
     k0 = _index(applied.t_pin, period)
     pins = _pins(plan, plan2, applied.time, k0, period)
