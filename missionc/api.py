@@ -269,20 +269,27 @@ def build(
 def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path, str]]:
     """Replan a finished build after each event: a verified build of its own written into
     `build_dir/replan/<event>/`, from the plan and trajectory saved in the build folder
-    (`state/`). Returns (folder, summary) per event; for a folder without saved state (an
+    (`state/`). `build_dir` may itself be a replanned build (`.../replan/<event>/`): the
+    events then chain (each at or after the last, MC602; the drones lost before take no new
+    work). Returns (folder, summary) per event; for a folder without saved state (an
     older build) the plan is computed again and each summary ends with a note saying so."""
     from missionc.replan import parse_event, replan_files, replan_folder
-    from missionc.replan.build import read_build
+    from missionc.replan.build import check_next, read_build
 
     b = read_build(build_dir)
+    chain = ""
+    if b.events:
+        chain = f"  after: {', '.join(e.name for e in b.events)}"
+        chain += f" (lost: {', '.join(b.lost)})\n" if b.lost else "\n"
     out = []
     for text in event_texts:
         event = parse_event(text, b.mission)
+        check_next(b, event)
         result, files = replan_files(
-            b.mission, b.plan, b.trajectory, event, tool_version=__version__
+            b.mission, b.plan, b.trajectory, event, tool_version=__version__, unavailable=b.lost
         )
         folder = Path(build_dir) / replan_folder(event)
         write_atomically(folder, files)
-        summary = result.summary() + (f"\nnote: {b.note}" if b.note else "")
+        summary = result.summary() + chain + (f"\nnote: {b.note}" if b.note else "")
         out.append((folder, summary))
     return out

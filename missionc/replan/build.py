@@ -13,23 +13,44 @@ trajectory again with the deterministic assign and optimise stages, and says so 
 `replan_files(mission, plan, trajectory, event, ...)` → (ReplanResult, {path: bytes}), the
 paths relative to `replan_folder(event)` = `replan/<event name>` inside the build folder.
 `events_of(mission)` → the events of the mission file.
+
+A replanned build (`replan/<event>/`, or `contingencies/<event>/`, inside the build it
+replans; its manifest has a `replan` section) is read too, so that events chain: its parent
+is read first (recursively), the event its manifest records is applied to it again and the
+mission is derived from it exactly as `replan` did (`replanned_mission`); the plan and
+trajectory come from its own `state/`, checked against its manifest and against that
+mission (every name a sortie uses exists in it, and verifying them gives the verdict the
+manifest records). The drones lost in the chain (`BuildInputs.lost`) take no new work, and
+`check_next(inputs, event)` (MC602) keeps the next event at or after the last one.
+MC606 when any of this does not hold, and for a chain after a station closure (the closed
+station is not carried into the next replan).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import math
+from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.load import plan_from_data, trajectory_from_data
-from missionc.ir.mission import Event, Mission
+from missionc.ir.mission import Event, EventKind, FailureMode, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.artefacts import replan_artefacts
-from missionc.replan.core import ReplanResult, replan
+from missionc.replan.core import ReplanResult, replan, replanned_mission
+
+CHAIN_FOLDERS = ("replan", "contingencies")
+"""The folders of a build that hold its replanned builds (one per event)."""
+
+ROBUSTNESS_TOLERANCE = 1e-6
+"""m: how far the robustness of a replanned build, verified again, may be from the one its
+manifest records (written with 6 decimals)."""
 
 
 def _fail(message: str, hint: str) -> MissionError:
@@ -46,6 +67,12 @@ class BuildInputs:
     trajectory: Trajectory
     from_state: bool
     note: str | None = None
+    events: tuple[Event, ...] = ()
+    """For a replanned build, the events it was replanned after, the first first."""
+    lost: tuple[str, ...] = ()
+    """The drones lost in those events (sorted): they take no new work."""
+    time: float | None = None
+    """The time (s on the mission clock) of the last of those events; None for a build."""
 
 
 def _read_state(folder: Path, rel: str, sha256: str) -> object:
@@ -73,13 +100,16 @@ def read_build(build_dir: str | Path) -> BuildInputs:
 
     folder = Path(build_dir)
     try:
-        results = json.loads((folder / "build_results.json").read_text())
         manifest = json.loads((folder / "manifest.json").read_text())
+        replanned = isinstance(manifest, dict) and "replan" in manifest
+        results = {} if replanned else json.loads((folder / "build_results.json").read_text())
     except (OSError, ValueError) as exc:
         raise _fail(
             f"`{folder}` is not a finished build folder ({exc})",
             "give the folder `missionc build` wrote, e.g. build/paper_mockup",
         ) from exc
+    if replanned:
+        return _read_replanned(folder, manifest)
     source = Path(results["source"])
     if not source.is_file():
         raise _fail(
@@ -123,6 +153,197 @@ def read_build(build_dir: str | Path) -> BuildInputs:
     return BuildInputs(mission, plan, trajectory, True)
 
 
+def event_from_json(data: object, *, where: str = "the event") -> Event:
+    """The Event written as `replan.artefacts.event_json(e)`, without its span (MC606 when
+    `data` is not of that shape; `where` names it in the message)."""
+    problem = None
+    if not isinstance(data, dict):
+        problem = "not a JSON object"
+    else:
+        names = ("name", "drone", "target", "station")
+        numbers = ("time_s", "delay_s")
+        missing = [k for k in (*names, *numbers, "kind", "mode") if k not in data]
+        if missing:
+            problem = f"no {', '.join(missing)}"
+        elif not isinstance(data["name"], str) or any(
+            data[k] is not None and not isinstance(data[k], str) for k in names[1:]
+        ):
+            problem = "a name that is not a string"
+        elif any(
+            isinstance(data[k], bool) or not isinstance(data[k], int | float) for k in numbers
+        ):
+            problem = "a time or delay that is not a number"
+        elif data["kind"] not in {k.value for k in EventKind}:
+            problem = f"unknown kind `{data['kind']}`"
+        elif data["mode"] not in {m.value for m in FailureMode}:
+            problem = f"unknown failure mode `{data['mode']}`"
+    if problem is not None:
+        raise _fail(f"{where} is malformed: {problem}", "replan the parent build again")
+    assert isinstance(data, dict)
+    return Event(
+        data["name"],
+        EventKind(data["kind"]),
+        float(data["time_s"]),
+        drone=data["drone"],
+        target=data["target"],
+        station=data["station"],
+        delay=float(data["delay_s"]),
+        mode=FailureMode(data["mode"]),
+    )
+
+
+def _check_verdict(
+    folder: Path, manifest: dict[str, Any], mission: Mission, plan: Plan, trajectory: Trajectory
+) -> None:
+    """MC606 unless verifying `plan` and `trajectory` against `mission` gives the verdict
+    (satisfied, robustness) the manifest of `folder` records."""
+    from missionc.verify import verify
+
+    recorded = manifest.get("verification")
+    want = recorded if isinstance(recorded, dict) else {}
+    verdict = verify(mission, plan, trajectory)
+    rho = verdict.robustness if math.isfinite(verdict.robustness) else None
+    want_rho = want.get("robustness")
+    if rho is None or want_rho is None:
+        same_rho = rho is None and want_rho is None
+    else:
+        same_rho = isinstance(want_rho, int | float) and abs(rho - want_rho) <= ROBUSTNESS_TOLERANCE
+    if want.get("satisfied") is not verdict.satisfied or not same_rho:
+
+        def text(sat: object, r: object) -> str:
+            state = "verified" if sat is True else "not verified"
+            return f"{state}, robustness {r if r is None else f'{r:.6f} m'}"
+
+        raise _fail(
+            f"`{folder}` does not match the replan of its parent build it says it is: its "
+            "plan and trajectory, verified against the mission derived from the parent and "
+            f"the event, are {text(verdict.satisfied, rho)}; its manifest records "
+            f"{text(want.get('satisfied'), want_rho)}",
+            "replan the parent build again (`missionc replan PARENT --event ...`), with the "
+            "missionc that wrote it",
+        )
+
+
+def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
+    """The inputs of the replanned build in `folder` (see the module doc)."""
+    from missionc.replan.apply import apply_event
+
+    parent = folder.parent.parent
+    if folder.parent.name not in CHAIN_FOLDERS or not (parent / "manifest.json").is_file():
+        raise _fail(
+            f"`{folder}` is a replanned build, but not inside the build folder it replans "
+            f"(`{parent}` is not a build)",
+            "replan the folder where `missionc replan` or `missionc build` wrote it, "
+            "e.g. build/paper_mockup/replan/d1_lost",
+        )
+    base = read_build(parent)
+    section = manifest["replan"]
+    where = f"the event in `{folder / 'manifest.json'}`"
+    event = event_from_json(
+        section.get("event") if isinstance(section, dict) else None, where=where
+    )
+    if any(e.kind is EventKind.STATION_CLOSED for e in (*base.events, event)):
+        raise _fail(
+            f"`{folder}` was replanned after a station closure: replanning it again would "
+            "let new sorties use the closed station",
+            "replan the build before the closure with the later event instead",
+        )
+    try:
+        applied = apply_event(base.mission, base.plan, base.trajectory, event)
+    except MissionError as exc:
+        first = exc.diagnostics[0]
+        raise _fail(
+            f"{where} cannot be applied again to its parent build `{parent}`: "
+            f"{first.code} {first.message}",
+            "replan the parent build again",
+        ) from None
+    recorded_time = section.get("time_s")
+    if recorded_time != applied.time:
+        raise _fail(
+            f"{where}, applied again to `{parent}`, happens at {applied.time:g} s, but the "
+            f"manifest records {recorded_time} s",
+            "replan the parent build again",
+        )
+    hashes = manifest.get("artefacts", {})
+    missing = [rel for rel in (STATE_PLAN, STATE_TRAJECTORY) if rel not in hashes]
+    if missing:
+        raise _fail(
+            f"the manifest of `{folder}` records no {' or '.join(missing)}",
+            "replan the parent build again",
+        )
+    plan = plan_from_data(
+        _read_state(folder, STATE_PLAN, hashes[STATE_PLAN]),
+        applied.mission,
+        where=str(folder / STATE_PLAN),
+    )
+    mission = replanned_mission(applied, plan)
+    trajectory = trajectory_from_data(
+        _read_state(folder, STATE_TRAJECTORY, hashes[STATE_TRAJECTORY]),
+        mission,
+        plan,
+        where=str(folder / STATE_TRAJECTORY),
+    )
+    _check_verdict(folder, manifest, mission, plan, trajectory)
+    lost = set(base.lost) | ({applied.failed} if applied.failed else set())
+    return BuildInputs(
+        mission,
+        plan,
+        trajectory,
+        base.from_state,
+        base.note,
+        (*base.events, event),
+        tuple(sorted(lost)),
+        applied.time,
+    )
+
+
+def _event_time(event: Event, plan: Plan) -> float | None:
+    """When `event` happens in `plan`: its time, or for an install failure given without one
+    the end of the target's hold (None when the plan has no visit of it)."""
+    if event.kind is EventKind.INSTALL_FAILURE and event.time < 0:
+        ends = [v.end for _, _, v in plan.visits() if v.target == event.target]
+        return ends[0] if ends else None
+    return event.time
+
+
+def check_next(inputs: BuildInputs, event: Event) -> None:
+    """MC602 when `event` cannot follow the events the build in `inputs` was replanned
+    after: it happens before the last of them, or names a drone lost in them."""
+    if inputs.time is None:
+        return
+    last = inputs.events[-1]
+    t = _event_time(event, inputs.plan)
+    if t is not None and t < inputs.time:
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC602",
+                    f"event `{event.name}` at {t:g} s is before event `{last.name}` at "
+                    f"{inputs.time:g} s, after which this build was replanned",
+                    event.span,
+                    hint=f"events come in time order: give a time at or after {inputs.time:g} s, "
+                    "or replan the build before that event instead",
+                )
+            ]
+        )
+    if event.drone in inputs.lost and event.kind in (
+        EventKind.DRONE_FAILURE,
+        EventKind.DRONE_DELAY,
+    ):
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC602",
+                    f"event `{event.name}`: drone `{event.drone}` was lost in an earlier event "
+                    f"({', '.join(e.name for e in inputs.events)}); it has no work left; "
+                    "nothing to replan",
+                    event.span,
+                    hint="name a drone that is still flying",
+                )
+            ]
+        )
+
+
 def load_build(build_dir: str | Path) -> tuple[Mission, Plan, Trajectory]:
     """The mission, plan and trajectory of the build in `build_dir` (see `read_build`)."""
     b = read_build(build_dir)
@@ -146,8 +367,12 @@ def replan_files(
     *,
     tool_version: str,
     reserve_delay: float | None = None,
+    unavailable: Collection[str] = (),
 ) -> tuple[ReplanResult, dict[str, bytes]]:
     """Replan after `event`: the result and its artefacts, paths relative to
-    `build folder / replan_folder(event)`. Raises MissionError (MC6xx, MC4xx, MC5xx)."""
-    r = replan(mission, plan, trajectory, event, reserve_delay=reserve_delay)
+    `build folder / replan_folder(event)`; `unavailable`: drones that take no new work (lost
+    before). Raises MissionError (MC6xx, MC4xx, MC5xx)."""
+    r = replan(
+        mission, plan, trajectory, event, reserve_delay=reserve_delay, unavailable=unavailable
+    )
     return r, replan_artefacts(r, tool_version=tool_version)
