@@ -287,13 +287,22 @@ def replan(
     settings: TrajectorySettings | None = None,
     verify: bool = True,
     unavailable: Collection[str] = (),
+    closed: Collection[str] = (),
 ) -> ReplanResult:
     """The replanned, verified build after `event` (see the module docstring).
     `reserve_delay` (s, default T_rs): launch delay of a drone waiting on the ground;
     `unavailable`: drones that take no new work (to replan a replanned build, pass the
-    drones lost before: `ReplanResult.lost`)."""
+    drones lost before: `ReplanResult.lost`); `closed`: stations no new sortie may use and
+    where a drone on the ground takes no more work (closed, or a landing site, before)."""
     t0 = time.perf_counter()
     applied = apply_event(mission, plan, trajectory, event, reserve_delay=reserve_delay)
+    if closed:
+        shut = tuple(sorted(set(applied.closed) | set(closed)))
+        applied = dataclasses.replace(
+            applied,
+            closed=shut,
+            candidates=tuple(c for c in applied.candidates if c.station not in shut),
+        )
     applied, new = absorb(
         mission,
         trajectory,
