@@ -286,7 +286,13 @@ def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path
         event = parse_event(text, b.mission)
         check_next(b, event)
         result, files = replan_files(
-            b.mission, b.plan, b.trajectory, event, tool_version=__version__, unavailable=b.lost
+            b.mission,
+            b.plan,
+            b.trajectory,
+            event,
+            tool_version=__version__,
+            unavailable=b.lost,
+            closed=b.closed,
         )
         folder = Path(build_dir) / replan_folder(event)
         write_atomically(folder, files)

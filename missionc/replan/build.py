@@ -22,8 +22,8 @@ trajectory come from its own `state/`, checked against its manifest and against 
 mission (every name a sortie uses exists in it, and verifying them gives the verdict the
 manifest records). The drones lost in the chain (`BuildInputs.lost`) take no new work, and
 `check_next(inputs, event)` (MC602) keeps the next event at or after the last one.
-MC606 when any of this does not hold, and for a chain after a station closure (the closed
-station is not carried into the next replan).
+The stations the chain closed and its landing sites (`BuildInputs.closed`) stay closed to new
+sorties. MC606 when any of this does not hold.
 """
 
 from __future__ import annotations
@@ -73,6 +73,9 @@ class BuildInputs:
     """The drones lost in those events (sorted): they take no new work."""
     time: float | None = None
     """The time (s on the mission clock) of the last of those events; None for a build."""
+    closed: tuple[str, ...] = ()
+    """The stations those events closed, and their landing sites (sorted): no new sortie
+    uses them, and a drone on the ground in one takes no more work."""
 
 
 def _read_state(folder: Path, rel: str, sha256: str) -> object:
@@ -242,12 +245,6 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
     event = event_from_json(
         section.get("event") if isinstance(section, dict) else None, where=where
     )
-    if any(e.kind is EventKind.STATION_CLOSED for e in (*base.events, event)):
-        raise _fail(
-            f"`{folder}` was replanned after a station closure: replanning it again would "
-            "let new sorties use the closed station",
-            "replan the build before the closure with the later event instead",
-        )
     try:
         applied = apply_event(base.mission, base.plan, base.trajectory, event)
     except MissionError as exc:
@@ -285,6 +282,9 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
     )
     _check_verdict(folder, manifest, mission, plan, trajectory)
     lost = set(base.lost) | ({applied.failed} if applied.failed else set())
+    had = {s.name for s in base.mission.stations}
+    sites = {s.name for s in mission.stations} - had  # a LAND_HERE landing site
+    closed = set(base.closed) | set(applied.closed) | sites
     return BuildInputs(
         mission,
         plan,
@@ -294,6 +294,7 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
         (*base.events, event),
         tuple(sorted(lost)),
         applied.time,
+        tuple(sorted(closed)),
     )
 
 
@@ -368,11 +369,19 @@ def replan_files(
     tool_version: str,
     reserve_delay: float | None = None,
     unavailable: Collection[str] = (),
+    closed: Collection[str] = (),
 ) -> tuple[ReplanResult, dict[str, bytes]]:
     """Replan after `event`: the result and its artefacts, paths relative to
-    `build folder / replan_folder(event)`; `unavailable`: drones that take no new work (lost
-    before). Raises MissionError (MC6xx, MC4xx, MC5xx)."""
+    `build folder / replan_folder(event)`; `unavailable` (drones lost before) and `closed`
+    (stations closed before, landing sites) as for `replan`. Raises MissionError (MC6xx,
+    MC4xx, MC5xx)."""
     r = replan(
-        mission, plan, trajectory, event, reserve_delay=reserve_delay, unavailable=unavailable
+        mission,
+        plan,
+        trajectory,
+        event,
+        reserve_delay=reserve_delay,
+        unavailable=unavailable,
+        closed=closed,
     )
     return r, replan_artefacts(r, tool_version=tool_version)
