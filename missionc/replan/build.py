@@ -53,6 +53,9 @@ ROBUSTNESS_TOLERANCE = 1e-6
 manifest records (written with 6 decimals)."""
 
 
+_AGAIN = "replan the parent build again (`missionc replan PARENT --event ...`)"
+
+
 def _fail(message: str, hint: str) -> MissionError:
     return MissionError([Diagnostic("MC606", message, None, hint)])
 
@@ -78,23 +81,23 @@ class BuildInputs:
     uses them, and a drone on the ground in one takes no more work."""
 
 
-def _read_state(folder: Path, rel: str, sha256: str) -> object:
+def _read_state(
+    folder: Path, rel: str, sha256: str, hint: str = "build again before replanning"
+) -> object:
     try:
         data = (folder / rel).read_bytes()
     except OSError as exc:
         raise _fail(
-            f"`{folder / rel}`, which the manifest records, is gone ({exc.strerror})",
-            "build again before replanning",
+            f"`{folder / rel}`, which the manifest records, is gone ({exc.strerror})", hint
         ) from exc
     if hashlib.sha256(data).hexdigest() != sha256:
         raise _fail(
-            f"`{folder / rel}` changed since the build (its SHA-256 is not the manifest's)",
-            "build again before replanning",
+            f"`{folder / rel}` changed since the build (its SHA-256 is not the manifest's)", hint
         )
     try:
         return json.loads(data)
     except ValueError as exc:
-        raise _fail(f"`{folder / rel}` is not JSON ({exc})", "build again") from exc
+        raise _fail(f"`{folder / rel}` is not JSON ({exc})", hint) from exc
 
 
 def read_build(build_dir: str | Path) -> BuildInputs:
@@ -181,7 +184,7 @@ def event_from_json(data: object, *, where: str = "the event") -> Event:
         elif data["mode"] not in {m.value for m in FailureMode}:
             problem = f"unknown failure mode `{data['mode']}`"
     if problem is not None:
-        raise _fail(f"{where} is malformed: {problem}", "replan the parent build again")
+        raise _fail(f"{where} is malformed: {problem}", _AGAIN)
     assert isinstance(data, dict)
     return Event(
         data["name"],
@@ -252,30 +255,30 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
         raise _fail(
             f"{where} cannot be applied again to its parent build `{parent}`: "
             f"{first.code} {first.message}",
-            "replan the parent build again",
+            _AGAIN,
         ) from None
     recorded_time = section.get("time_s")
     if recorded_time != applied.time:
         raise _fail(
             f"{where}, applied again to `{parent}`, happens at {applied.time:g} s, but the "
             f"manifest records {recorded_time} s",
-            "replan the parent build again",
+            _AGAIN,
         )
     hashes = manifest.get("artefacts", {})
     missing = [rel for rel in (STATE_PLAN, STATE_TRAJECTORY) if rel not in hashes]
     if missing:
         raise _fail(
             f"the manifest of `{folder}` records no {' or '.join(missing)}",
-            "replan the parent build again",
+            _AGAIN,
         )
     plan = plan_from_data(
-        _read_state(folder, STATE_PLAN, hashes[STATE_PLAN]),
+        _read_state(folder, STATE_PLAN, hashes[STATE_PLAN], _AGAIN),
         applied.mission,
         where=str(folder / STATE_PLAN),
     )
     mission = replanned_mission(applied, plan)
     trajectory = trajectory_from_data(
-        _read_state(folder, STATE_TRAJECTORY, hashes[STATE_TRAJECTORY]),
+        _read_state(folder, STATE_TRAJECTORY, hashes[STATE_TRAJECTORY], _AGAIN),
         mission,
         plan,
         where=str(folder / STATE_TRAJECTORY),
