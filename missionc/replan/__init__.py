@@ -1,11 +1,13 @@
-"""Event-based replanning: a drone fails, a diverter fails to install → a new verified build.
+"""Event-based replanning: a drone fails or is late, a diverter fails to install, a station
+closes → a new verified build.
 
 `parse_event(text, mission) -> Event` (command-line syntax); `replan(mission, plan,
 trajectory, event) -> ReplanResult`; `replan_artefacts(result, ...) -> dict[str, bytes]`
 (for BUILD_DIR/replan/<event>/); `contingencies(mission, plan, trajectory) ->
 (ContingencyTable, files)` (every drone lost at every sortie boundary, replanned in full or
 checked by the assignment only);
-`load_build(build_dir)`, `replan_files(...)`, `replan_folder(event)` for the CLI.
+`load_build(build_dir)` (a build folder, or a replanned one: its events are re-applied in
+order, so events chain), `replan_files(...)`, `replan_folder(event)` for the CLI.
 """
 
 from __future__ import annotations
