@@ -100,10 +100,17 @@ def _mode(w: _Words, i: int | None, sink: DiagnosticSink) -> FailureMode:
 
 
 def event_name(e: Event) -> str:
-    """A file-name-safe name for a command-line event."""
+    """A file-name-safe name for a command-line event: kind, subject, time, and what else
+    tells two events apart (a `land_here` failure, a delay's length), e.g.
+    `drone_failure-d1-40s-land_here`, `drone_delay-d2-30s-by10s`."""
     subject = e.drone or e.target or e.station or "fleet"
     when = f"-{e.time:g}s" if e.time >= 0 else ""
-    return re.sub(r"[^A-Za-z0-9_.-]", "_", f"{e.kind.value}-{subject}{when}")
+    extra = ""
+    if e.kind is EventKind.DRONE_FAILURE and e.mode is FailureMode.LAND_HERE:
+        extra = f"-{e.mode.value}"
+    elif e.kind is EventKind.DRONE_DELAY:
+        extra = f"-by{e.delay:g}s"
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", f"{e.kind.value}-{subject}{when}{extra}")
 
 
 def parse_event(text: str, mission: Mission, *, origin: str = ORIGIN) -> Event:

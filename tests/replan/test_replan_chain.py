@@ -155,10 +155,10 @@ def test_three_events_chain(base: Path) -> None:
     [(f1, _)] = api.replan(base, ["drone_delay d2 10 3"])
     [(f2, _)] = api.replan(f1, ["d2 fails at 60"])
     [(f3, summary)] = api.replan(f2, ["drone_delay d3 65 2"])
-    assert f3 == base / "replan/drone_delay-d2-10s/replan/drone_failure-d2-60s/replan" / (
-        "drone_delay-d3-65s"
+    assert f3 == base / "replan/drone_delay-d2-10s-by3s/replan/drone_failure-d2-60s/replan" / (
+        "drone_delay-d3-65s-by2s"
     )
-    assert "after: drone_delay-d2-10s, drone_failure-d2-60s (lost: d2)" in summary
+    assert "after: drone_delay-d2-10s-by3s, drone_failure-d2-60s (lost: d2)" in summary
     b = _same_as_replan(f2, "drone_delay d3 65 2", f3)
     assert b.lost == ("d2",) and [e.kind for e in b.events] == [
         EventKind.DRONE_DELAY,
@@ -272,7 +272,7 @@ def test_a_chain_on_the_command_line(base: Path, tmp_path: Path) -> None:
     assert r.returncode == 0, r.stderr
     first = copy / "replan" / "drone_failure-d1-50s"
     for second, name in (
-        ("drone_delay d2 55 3", "drone_delay-d2-55s"),
+        ("drone_delay d2 55 3", "drone_delay-d2-55s-by3s"),
         ("d3 fails at 80", "drone_failure-d3-80s"),
     ):
         r = _run_cli("replan", str(first), "--event", second)
@@ -287,7 +287,7 @@ def test_a_chain_on_the_command_line(base: Path, tmp_path: Path) -> None:
         else:
             assert re.search(r"error\[MC60\d\]", r.stderr), r.stderr
             assert not nested.exists()
-    assert (first / "replan" / "drone_delay-d2-55s").is_dir()  # a delay of 3 s is absorbed
+    assert (first / "replan" / "drone_delay-d2-55s-by3s").is_dir()  # a delay of 3 s is absorbed
 
 
 @pytest.mark.parametrize(

@@ -130,3 +130,18 @@ def test_command_line_event_errors_point_at_the_word() -> None:
     assert d.code == "MC604" and d.span is not None and d.span.column == 16
     e = parse_event("drone_delay d2 30 s 10", m)
     assert (e.time, e.delay, e.span.file, e.span.end_column) == (30.0, 10.0, "--event", 23)
+
+
+def test_event_names_tell_modes_and_delays_apart() -> None:
+    m, _, _ = built()
+    names = {
+        parse_event(t, m).name
+        for t in ("d1 fails at 40", "d1 fails at 40 land_here", "drone_delay d1 40 5")
+    }
+    names.add(parse_event("drone_delay d1 40 9", m).name)
+    assert names == {
+        "drone_failure-d1-40s",
+        "drone_failure-d1-40s-land_here",
+        "drone_delay-d1-40s-by5s",
+        "drone_delay-d1-40s-by9s",
+    }
