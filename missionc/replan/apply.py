@@ -78,7 +78,9 @@ def _cut_failed(
             stop = max(abs(v) / a for v, a in zip(st.velocity, a_max, strict=True))
             # the vertical landing flare (and a take-off climb in progress) at firmware speeds
             drone = mission.drone(st.drone)
-            vertical = (flare_periods(mission, drone) + climb_periods(mission, drone)) * (
+            climb = climb_periods(mission, drone)
+            climbing = t < flying.takeoff + (climb + 1) * timing.period
+            vertical = (flare_periods(mission, drone) + (climb if climbing else 0)) * (
                 timing.period
             )
             land = ceil_period(t_pin + secs + 2 * stop + vertical, timing.period) + 4 * (
@@ -286,6 +288,17 @@ def apply_event(
             )
             sink.check()
         new_mission, cut, cancelled, retimed = _cut_failed(mission, plan, trajectory, event, st)
+        horizon = mission.timing.horizon
+        if cut.sorties and cut.sorties[-1].land > horizon + 1e-9:
+            sink.error(
+                "MC601",
+                f"event `{event.name}`: drone `{event.drone}`, failing in flight at {t:g} s, "
+                f"needs until {cut.sorties[-1].land:g} s to land ({event.mode.value}), after "
+                f"the horizon of {horizon:g} s",
+                span,
+                hint="raise timing.horizon so that a drone failing late can still land in it",
+            )
+            sink.check()
         dp = plan.drone_plan(event.drone)
         done = {v.target for s in cut.sorties for v in s.visits}
         left = tuple(v.target for s in dp.sorties for v in s.visits if v.target not in done)

@@ -217,3 +217,21 @@ def test_drone_lost_before_its_first_take_off_stays_on_its_pad() -> None:
     pad = np.asarray(m.drone("d1").pad)
     positions = np.asarray(r.trajectory.drone("d1").positions)
     assert np.abs(positions - pad).max() < 1e-6
+
+
+def test_a_late_failure_that_cannot_land_within_the_horizon_is_mc601() -> None:
+    from pathlib import Path
+
+    from missionc.assign import assign
+    from missionc.syntax.load import load_mission_text
+    from missionc.trajectory import optimise
+
+    text = Path("fixtures/paper_mockup.yaml").read_text().replace("horizon: 2 min", "horizon: 107")
+    m = load_mission_text(text, "paper_mockup_107.yaml")
+    p = assign(m)
+    assert p.makespan <= 107
+    tr = optimise(m, p)
+    with pytest.raises(MissionError) as err:
+        replan(m, p, tr, parse_event("d2 fails at 95 land_here", m))
+    d = err.value.diagnostics[0]
+    assert d.code == "MC601" and "to land" in d.message and "107" in d.message
