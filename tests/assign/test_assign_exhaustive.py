@@ -78,6 +78,14 @@ def exhaustive(m: Mission) -> tuple[float, float]:
     geo = geometry(m)
     n = len(m.targets)
     per = [drone_options(geo, d, dr.capacity) for d, dr in enumerate(m.drones)]
+    return best_split(per, n)  # type: ignore[return-value]
+
+
+def best_split(
+    per: list[dict[frozenset[int], tuple[Option, ...]]], n: int
+) -> tuple[float, tuple[float, float]]:
+    """Over every split of the n targets between two drones (their options `per`): the least
+    distance, and (least makespan, least distance at it)."""
     everything = frozenset(range(n))
     best_dist, best_mk = np.inf, (np.inf, np.inf)
     for k in range(n + 1):
@@ -86,7 +94,7 @@ def exhaustive(m: Mission) -> tuple[float, float]:
             for (t1, d1), (t2, d2) in itertools.product(per[0][a], per[1][everything - a]):
                 best_dist = min(best_dist, d1 + d2)
                 best_mk = min(best_mk, (max(t1, t2), d1 + d2))
-    return best_dist, best_mk  # type: ignore[return-value]
+    return best_dist, best_mk
 
 
 def _instance(seed: int, kind: ObjectiveKind, horizon: float) -> Mission:

@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import itertools
 import math
 
 import numpy as np
 import pytest
 from assign_builders import drone, mission, station
 from assign_check import check_plan
-from test_assign_exhaustive import drone_options
+from test_assign_exhaustive import best_split, drone_options
 
 from missionc.assign import assign
 from missionc.assign.columns import with_ferries
@@ -51,15 +50,7 @@ def exhaustive_ready(m: Mission) -> tuple[float, tuple[float, float]]:
                 for k, v in opts.items()
             }
         )
-    everything = frozenset(range(n))
-    best_dist, best_mk = np.inf, (np.inf, np.inf)
-    for k in range(n + 1):
-        for sub in itertools.combinations(range(n), k):
-            a = frozenset(sub)
-            for (t1, d1), (t2, d2) in itertools.product(per[0][a], per[1][everything - a]):
-                best_dist = min(best_dist, d1 + d2)
-                best_mk = min(best_mk, (max(t1, t2), d1 + d2))
-    return best_dist, best_mk  # type: ignore[return-value]
+    return best_split(per, n)
 
 
 def _instance(seed: int, kind: ObjectiveKind, horizon: float) -> Mission:
