@@ -16,6 +16,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
+
 from missionc.diagnostics import DiagnosticSink
 from missionc.ir.mission import (
     Box,
@@ -31,17 +33,61 @@ from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds
 from missionc.replan.closure import close_station
 from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
-from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
+from missionc.trajectory.windows import (
+    autopilot_margin,
+    climb_periods,
+    flare_periods,
+    landing_spot,
+)
 
 LANDING_SITE_HALF = 0.5
 """Half width (m) of the landing site box of a LAND_HERE failure."""
+SITE_STEP = 0.5
+SITE_RINGS = 120
+"""A LAND_HERE site is searched on rings SITE_STEP apart, up to SITE_RINGS · SITE_STEP m."""
+SITE_MARGIN = 0.5
+"""m kept between a site's descent column and an obstacle, beyond ε and the path tolerance."""
 
 
 def _site(mission: Mission, drone: str, p: Vec3) -> Station:
-    """A landing site (a station of its own) on the ground under `p`, inside the workspace."""
+    """A landing site (a station of its own) on the ground as near under `p` as it can be:
+    the nearest point (rings of `SITE_STEP`, 16 bearings) inside the workspace whose column
+    from the ground to above `p` clears every obstacle (a drone above the wire must not
+    descend onto it) and every other drone's pad by the planned separation. Straight under
+    `p` when nothing is in the way, clamped to the workspace when nothing is clear."""
     ws, h = mission.workspace, LANDING_SITE_HALF
-    x = min(max(p[0], ws.lo[0] + h), ws.hi[0] - h)
-    y = min(max(p[1], ws.lo[1] + h), ws.hi[1] - h)
+    gap = mission.safety.epsilon + autopilot_margin(mission) + SITE_MARGIN
+    gamma = mission.safety.separation + 2 * autopilot_margin(mission)
+    lo = np.asarray([o.box.lo for o in mission.obstacles], dtype=np.float64).reshape(-1, 3)
+    hi = np.asarray([o.box.hi for o in mission.obstacles], dtype=np.float64).reshape(-1, 3)
+    pads = np.asarray(
+        [d.pad[:2] for d in mission.drones if d.name != drone], dtype=np.float64
+    ).reshape(-1, 2)
+    top = max(p[2], ws.lo[2] + 2 * h) + gap
+
+    def clear(x: float, y: float) -> bool:
+        if not (ws.lo[0] + h <= x <= ws.hi[0] - h and ws.lo[1] + h <= y <= ws.hi[1] - h):
+            return False
+        c_lo = np.array([x - h - gap, y - h - gap, ws.lo[2]])
+        c_hi = np.array([x + h + gap, y + h + gap, top])
+        if len(lo) and bool(np.any(np.all((lo < c_hi) & (hi > c_lo), axis=1))):
+            return False
+        return not len(pads) or float(np.min(np.hypot(*(pads - [x, y]).T))) >= gamma + h
+
+    x, y = p[0], p[1]
+    found = clear(x, y)
+    for ring in range(1, SITE_RINGS + 1):
+        if found:
+            break
+        r = ring * SITE_STEP
+        for k in range(16):
+            a = 2 * math.pi * k / 16
+            cx, cy = p[0] + r * math.cos(a), p[1] + r * math.sin(a)
+            if clear(cx, cy):
+                x, y, found = cx, cy, True
+                break
+    x = min(max(x, ws.lo[0] + h), ws.hi[0] - h)
+    y = min(max(y, ws.lo[1] + h), ws.hi[1] - h)
     z0 = ws.lo[2]
     box = Box((x - h, y - h, z0), (x + h, y + h, z0 + 2 * h))
     return Station(f"{drone}_landed", box, mission.drone(drone).span)

@@ -376,7 +376,7 @@ def complete_replan(
         for s in extra:
             for v in s.visits:
                 to[v.target] = name
-    reassigned = tuple((q, a, to[q]) for q, a in applied.origin)
+    reassigned = tuple((q, a, to[q]) for q, a in applied.origin if to[q] != a)
     changed = set(pins)
     diff = ReplanDiff(
         reassigned=reassigned,

@@ -99,33 +99,45 @@ LANDING_GRID = 25
 
 
 def landing_spot(mission: Mission, drone: Drone, station: str) -> Vec3:
-    """Where `drone` lands in `station`: its pad at its own start station; else the point of
-    a grid over the station (mid-height) whose smaller margin is largest: its distance to
-    the station's sides, and its distance to the other drones' pads there less the planned
-    separation (Γ + 2·autopilot margin). Ties: nearer the centre, then smaller x, then y."""
+    """Where `drone` lands in `station`: its pad at its own start station. Elsewhere, every
+    drone based elsewhere has a spot of its own there, handed out to the drones that end their
+    day there first (a failed drone at its landing site), then in mission order: the point
+    of a grid over the station (mid-height) whose smaller margin is largest, its distance to
+    the station's sides and its distance to the pads and spots already there less the planned
+    separation (Γ + 2·autopilot margin). So two visitors never share a spot, whenever they
+    come. Ties: nearer the centre, then smaller x, then y."""
     if station == drone.start:
         return drone.pad
     box = mission.station(station).box
-    pads = np.array(
-        [d.pad[:2] for d in mission.drones if d.start == station and d.name != drone.name],
-        dtype=np.float64,
-    ).reshape(-1, 2)
+    taken = [d.pad[:2] for d in mission.drones if d.start == station]
     lo, hi = np.asarray(box.lo[:2]), np.asarray(box.hi[:2])
     u = (np.arange(LANDING_GRID) + 0.5) / LANDING_GRID
     gx, gy = np.meshgrid(lo[0] + u * (hi[0] - lo[0]), lo[1] + u * (hi[1] - lo[1]), indexing="ij")
     pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    score = np.minimum(pts - lo, hi - pts).min(axis=1)
-    if len(pads):
-        clear = np.linalg.norm(pts[:, None, :] - pads[None, :, :], axis=2).min(axis=1)
-        gamma = mission.safety.separation + 2 * autopilot_margin(mission)
-        score = np.minimum(score, clear - gamma)
+    side = np.minimum(pts - lo, hi - pts).min(axis=1)
     centre = np.linalg.norm(pts - (lo + hi) / 2, axis=1)
-    best = min(
-        range(len(pts)),
-        key=lambda i: (-round(float(score[i]), 9), round(float(centre[i]), 9), *pts[i]),
-    )
+    gamma = mission.safety.separation + 2 * autopilot_margin(mission)
     z = (box.lo[2] + box.hi[2]) / 2
-    return (float(pts[best][0]), float(pts[best][1]), float(z))
+    visitors = sorted(
+        (k for k, d in enumerate(mission.drones) if d.start != station),
+        key=lambda k: (mission.drones[k].home != station, k),
+    )
+    for k in visitors:
+        other = mission.drones[k]
+        score = side
+        if taken:
+            near = np.asarray(taken, dtype=np.float64).reshape(-1, 2)
+            clear = np.linalg.norm(pts[:, None, :] - near[None, :, :], axis=2).min(axis=1)
+            score = np.minimum(side, clear - gamma)
+        best = min(
+            range(len(pts)),
+            key=lambda i: (-round(float(score[i]), 9), round(float(centre[i]), 9), *pts[i]),
+        )
+        spot = (float(pts[best][0]), float(pts[best][1]))
+        if other.name == drone.name:
+            return (spot[0], spot[1], float(z))
+        taken.append(spot)
+    raise ValueError(f"drone `{drone.name}` is not in the mission")
 
 
 CLIMB_MARGIN = 0.05

@@ -33,3 +33,32 @@ def test_line_failure_between_installs_replans_and_verifies() -> None:
         flown = [dataclasses.replace(s, refill_end=s.land) for s in dp.sorties if s.land <= t]
         kept = r.plan.drone_plan(dp.drone).sorties[: len(flown)]
         assert [dataclasses.replace(s, refill_end=s.land) for s in kept] == flown
+
+
+def test_a_drone_failing_above_the_wire_lands_beside_it() -> None:
+    m, p, tr = built("fixtures/line_1span.yaml")
+    first = p.drone_plan("d1").sorties[0].visits[0]
+    t = (first.start + first.end) / 2  # holding above the shield wire
+    r = replan(m, p, tr, parse_event(f"d1 fails at {t:g} land_here", m))
+    assert r.verdict.satisfied and r.verdict.robustness >= m.safety.epsilon
+    site = r.mission.station("d1_landed").box
+    for o in m.obstacles:  # the descent column above the site clears every obstacle
+        column = (site.lo[0], site.lo[1], 0.0), (site.hi[0], site.hi[1], m.workspace.hi[2])
+        assert not all(
+            column[0][i] < o.box.hi[i] and o.box.lo[i] < column[1][i] for i in range(3)
+        ), o.name
+    assert all(a != b for _, a, b in r.diff.reassigned)
+
+
+def test_two_visitors_of_a_station_get_spots_apart() -> None:
+    from missionc.trajectory.windows import autopilot_margin, landing_spot
+
+    m, _, _ = built("fixtures/line_1span.yaml")
+    spots = [landing_spot(m, m.drone(d), "rs2") for d in ("d1", "d2")]
+    pad = m.drone("d3").pad  # based at rs2
+    gamma = m.safety.separation + 2 * autopilot_margin(m)
+    pts = [*spots, pad]
+    for i in range(3):
+        for j in range(i):
+            gap = ((pts[i][0] - pts[j][0]) ** 2 + (pts[i][1] - pts[j][1]) ** 2) ** 0.5
+            assert gap >= gamma, (i, j, gap)
