@@ -1,0 +1,364 @@
+"""Robustness sweep: whole builds of random but realistic power-line missions.
+
+Input: a count and a seed (`python -m bench.sweep --n N --seed S [--timeout S] [--keep DIR]`).
+Output: bench/results/sweep.json and sweep.md: per mission its parameters, outcome class,
+diagnostic codes and build time, and the counts per class.
+
+Each mission (`mission_yaml`) has 1–3 spans of 150–400 m (straight or bent, any heading),
+towers 20–60 m high, one or two shield wires with sag, diverter spacing 8–25 m, 1–3 stations
+20–80 m to either side of the line, 2–4 drones (some reserve) of capacity 2–6, horizons from
+tight to generous, objective distance or makespan, firmware ArduPilot or PX4, and sometimes
+an event. The same (seed, index) always gives the same text. Each build runs in its own
+process (`--one FILE OUT`) under a time limit, and its outcome is one of
+- `verified`: the build wrote its folder with a satisfied verdict;
+- `diag:<code>`: a clean diagnostic (a MissionError), e.g. MC301 when the horizon is short;
+- `traceback`: any other exception (always a bug);
+- `timeout`: the build did not finish in time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+
+RESULTS = Path(__file__).resolve().parent / "results"
+MAX_TARGETS = 40
+"""Diverters per mission at most (spacing is widened, then spans dropped, to stay below)."""
+
+
+@dataclass(frozen=True)
+class Generated:
+    name: str
+    text: str
+    params: dict[str, object]
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.2f}".rstrip("0").rstrip(".")
+
+
+def _diverters(length: float, footprint: float, keep: float, spacing: float) -> int:
+    free = length - footprint - 2 * keep
+    return 0 if free < 0 else math.floor(free / spacing) + 1
+
+
+def mission_yaml(seed: int, index: int) -> Generated:
+    """The mission text of sweep member `index` of `seed` (see the module docstring)."""
+    rng = random.Random(seed * 100_003 + index)
+    name = f"sweep_{seed}_{index:03d}"
+    n_spans = rng.choice((1, 1, 2, 2, 3))
+    lengths = [rng.uniform(150, 400) for _ in range(n_spans)]
+    heading = rng.choice((0.0, 0.0, rng.uniform(-math.pi, math.pi)))
+    bend = n_spans > 1 and rng.random() < 0.5
+    turns = [0.0] + [math.radians(rng.uniform(-35, 35)) if bend else 0.0 for _ in lengths[1:]]
+    height = rng.uniform(20, 60)
+    foot = rng.choice((3.0, 4.0, 5.0))
+    n_wires = rng.choice((1, 1, 2))
+    lateral = rng.uniform(2.0, 5.0)
+    wires = (
+        [("sw", 0.0)] if n_wires == 1 else [("swl", round(lateral, 1)), ("swr", -round(lateral, 1))]
+    )
+    keep = rng.uniform(5, 15)
+    spacing = rng.uniform(8, 25)
+    while True:
+        count = n_wires * sum(_diverters(L, foot, keep, spacing) for L in lengths)
+        if count <= MAX_TARGETS:
+            break
+        if spacing < 25:
+            spacing = min(25.0, spacing * 1.15)
+        elif len(lengths) > 1:
+            lengths.pop()
+            turns.pop()
+        else:
+            lengths[0] *= 0.85
+    spacing = round(spacing, 1)
+    count = n_wires * sum(_diverters(L, foot, keep, spacing) for L in lengths)
+    # Tower positions along the (possibly bent) line.
+    pts = [(0.0, 0.0)]
+    dirs = []
+    ang = heading
+    for L, turn in zip(lengths, turns, strict=True):
+        ang += turn
+        dirs.append((math.cos(ang), math.sin(ang)))
+        x, y = pts[-1]
+        pts.append((x + L * math.cos(ang), y + L * math.sin(ang)))
+    heights = [round(min(60.0, max(20.0, height + rng.uniform(-4, 4))), 1) for _ in pts]
+    towers = [
+        f"    - {{name: tw{k + 1}, position: [{_fmt(x)}, {_fmt(y)}], height: {h}, "
+        f"footprint: [{foot:g}, {foot:g}]}}"
+        for k, ((x, y), h) in enumerate(zip(pts, heights, strict=True))
+    ]
+    sag = [round(rng.uniform(1.0, 0.015 * min(lengths) + 1.0), 1) for _ in wires]
+    wire_lines = [
+        f"    - {{name: {nm}, lateral: {lat:g}, height: 0, sag: {s:g}}}"
+        for (nm, lat), s in zip(wires, sag, strict=True)
+    ]
+    # Stations beside the line, at random places along it, on one side or both.
+    n_st = rng.choice((1, 2, 2, 3))
+    sides = rng.choice(("right", "left", "both"))
+    total = sum(lengths)
+    stations: list[tuple[str, tuple[float, float], float]] = []
+    for k in range(n_st):
+        along = total * (k + rng.uniform(0.25, 0.75)) / n_st
+        span = 0
+        while span + 1 < len(lengths) and along > sum(lengths[: span + 1]):
+            span += 1
+        s_along = along - sum(lengths[:span])
+        dx, dy = dirs[span]
+        side = {"right": -1, "left": 1, "both": 1 if k % 2 else -1}[sides]
+        off = side * rng.uniform(20, 80)
+        x0, y0 = pts[span]
+        cx, cy = x0 + s_along * dx - off * dy, y0 + s_along * dy + off * dx
+        half = rng.choice((5.0, 6.0, 8.0))
+        stations.append((f"rs{k + 1}", (cx, cy), half))
+    station_lines = [
+        f"  - {{name: {nm}, min: [{_fmt(cx - h)}, {_fmt(cy - h)}, 0], "
+        f"max: [{_fmt(cx + h)}, {_fmt(cy + h)}, 2]}}"
+        for nm, (cx, cy), h in stations
+    ]
+    separation = rng.choice((3.0, 4.0, 5.0))
+    n_dr = rng.choice((2, 3, 3, 4))
+    n_res = rng.choice((0, 0, 1)) if n_dr > 2 else 0
+    vh = round(rng.uniform(2.0, 6.0), 1)
+    vz = round(rng.uniform(1.0, min(3.0, vh)), 1)
+    acc = round(rng.uniform(1.0, 3.0), 1)
+    cap = rng.randint(2, 6)
+    per_station: dict[str, int] = {}
+    drone_lines = []
+    for k in range(n_dr):
+        nm, (cx, cy), h = stations[k % len(stations)]
+        j = per_station.get(nm, 0)
+        per_station[nm] = j + 1
+        # Pads on a grid of the station, `separation` + 1 m apart, from its first corner.
+        step = separation + 1.0
+        per_row = max(1, int((2 * h - 2.0) // step) + 1)
+        px = cx - h + 1.0 + (j % per_row) * step
+        py = cy - h + 1.0 + (j // per_row) * step
+        role = ", role: reserve" if k >= n_dr - n_res else ""
+        drone_lines.append(
+            f"  - {{name: d{k + 1}, start: {nm}, capacity: {cap}, "
+            f"max_velocity: [{vh:g}, {vh:g}, {vz:g}], max_acceleration: {acc:g}, "
+            f"pad: [{_fmt(px)}, {_fmt(py)}, 1]{role}}}"
+        )
+    install = rng.choice((3, 5, 8))
+    refill = rng.choice((5, 10, 20))
+    # Horizon: a crude estimate of the work per active drone, scaled from tight to generous.
+    active = n_dr - n_res
+    mean_off = sum(
+        min(math.dist(c, p) for p in pts) + total / (4 * n_st) for _, c, _ in stations
+    ) / len(stations)
+    sorties = math.ceil(count / cap)
+    work = (
+        sorties * (2 * mean_off / vh + 2 * height / vz + refill)
+        + count * (install + spacing / vh + 2)
+    ) / active
+    factor = rng.choice((0.5, 0.8, 1.0, 1.3, 1.7, 2.5))
+    horizon = int(max(120.0, min(900.0, factor * work)) // 10 * 10)
+    objective = rng.choice(("distance", "distance", "makespan"))
+    firmware = rng.choice(("ardupilot", "px4"))
+    xs = [p[0] for p in pts] + [c[0] for _, c, _ in stations]
+    ys = [p[1] for p in pts] + [c[1] for _, c, _ in stations]
+    lo = (min(xs) - 25, min(ys) - 25)
+    hi = (max(xs) + 25, max(ys) + 25)
+    top = max(heights) + 20
+    events = []
+    if rng.random() < 0.3:
+        t_ev = int(horizon * rng.uniform(0.15, 0.5))
+        kind = rng.choice(("drone_failure", "drone_delay", "install_failure", "station_closed"))
+        if kind == "drone_failure":
+            mode = rng.choice(("land_at_station", "land_here"))
+            events.append(f"  - {{name: ev1, kind: {kind}, drone: d1, time: {t_ev}, mode: {mode}}}")
+        elif kind == "drone_delay":
+            events.append(f"  - {{name: ev1, kind: {kind}, drone: d1, time: {t_ev}, delay: 30}}")
+        elif kind == "install_failure":
+            events.append(
+                f"  - {{name: ev1, kind: {kind}, target: s01_{wires[0][0]}_01, time: {t_ev}}}"
+            )
+        elif n_st > 1:
+            events.append(f"  - {{name: ev1, kind: {kind}, station: rs{n_st}, time: {t_ev}}}")
+    text = f"""# Generated by bench/sweep.py (seed {seed}, mission {index}).
+mission: {name}
+origin: {{lat: {rng.uniform(36, 55):.4f}, lon: {rng.uniform(-8, 15):.4f}, alt: 100.0}}
+workspace: {{min: [{_fmt(lo[0])}, {_fmt(lo[1])}, 0], max: [{_fmt(hi[0])}, {_fmt(hi[1])}, {top:g}]}}
+powerline:
+  towers:
+{chr(10).join(towers)}
+  wires:
+{chr(10).join(wire_lines)}
+  spacing: {spacing:g} m
+  keep_clear: {keep:.1f} m
+  hold: {{size: [1.0, 1.0, 0.8], above: 1.5}}
+  clearance: 0.5
+stations:
+{chr(10).join(station_lines)}
+drones:
+{chr(10).join(drone_lines)}
+timing: {{horizon: {horizon} s, install: {install} s, refill: {refill} s, period: 1 s}}
+safety: {{separation: {separation:g} m, epsilon: 0.1 m}}
+objective: {{kind: {objective}, energy_weight: 0.01}}
+solver: {{assignment: {{time_limit: 20 s}}}}
+export: {{firmware: {firmware}, altitude_mode: relative, cruise_speed: {min(vh, 3.0):g} m/s}}
+"""
+    if events:
+        text += "events:\n" + "\n".join(events) + "\n"
+    params: dict[str, object] = {
+        "spans": len(lengths),
+        "length_m": round(total, 1),
+        "bend": bend,
+        "wires": n_wires,
+        "targets": count,
+        "stations": n_st,
+        "sides": sides,
+        "drones": n_dr,
+        "reserve": n_res,
+        "capacity": cap,
+        "horizon_s": horizon,
+        "horizon_factor": factor,
+        "objective": objective,
+        "firmware": firmware,
+        "event": bool(events),
+    }
+    return Generated(name, text, params)
+
+
+def build_one(path: str, out: str) -> dict[str, object]:
+    """Build one mission file in this process; the outcome as JSON-able data."""
+    import traceback
+
+    from missionc import api
+    from missionc.diagnostics import MissionError
+
+    start = time.perf_counter()
+    try:
+        result = api.build(path, out)
+    except MissionError as exc:
+        codes = [d.code for d in exc.diagnostics]
+        return {
+            "outcome": f"diag:{codes[0] if codes else '?'}",
+            "codes": codes,
+            "message": "; ".join(d.message for d in exc.diagnostics)[:600],
+            "seconds": round(time.perf_counter() - start, 2),
+        }
+    except Exception:  # a traceback is a bug of the compiler: record it
+        return {
+            "outcome": "traceback",
+            "codes": [],
+            "message": traceback.format_exc()[-1500:],
+            "seconds": round(time.perf_counter() - start, 2),
+        }
+    v = result.verdict
+    ok = v is not None and v.satisfied
+    return {
+        "outcome": "verified" if ok else "unverified",
+        "codes": [w.code for w in result.warnings],
+        "message": "; ".join(result.replans)[:600],
+        "robustness": None if v is None else round(v.robustness, 4),
+        "seconds": round(time.perf_counter() - start, 2),
+    }
+
+
+def _build_in_process(g: Generated, folder: Path, out: Path, timeout: float) -> dict[str, object]:
+    """Write one mission and build it in a subprocess with `timeout` seconds."""
+    path = folder / f"{g.name}.yaml"
+    path.write_text(g.text, encoding="utf-8")
+    cmd = [sys.executable, "-m", "bench.sweep", "--one", str(path), str(out)]
+    start = time.perf_counter()
+    try:
+        proc = subprocess.run(
+            cmd,
+            capture_output=True,
+            text=True,
+            timeout=timeout,
+            cwd=Path(__file__).resolve().parent.parent,
+        )
+        lines = proc.stdout.strip().splitlines()
+        res: dict[str, object] = (
+            json.loads(lines[-1])
+            if proc.returncode == 0 and lines
+            else {"outcome": "traceback", "codes": [], "message": proc.stderr[-1500:]}
+        )
+    except subprocess.TimeoutExpired:
+        res = {"outcome": "timeout", "codes": [], "message": f"over {timeout:g} s"}
+    res.setdefault("seconds", round(time.perf_counter() - start, 2))
+    row: dict[str, object] = {"name": g.name, **g.params, **res}
+    print(
+        f"{g.name}: {row['outcome']} {row['seconds']} s "
+        f"({g.params['targets']} targets, {g.params['horizon_s']} s) {row.get('codes')}",
+        flush=True,
+    )
+    return row
+
+
+def run_sweep(
+    n: int, seed: int, timeout: float, keep: Path | None, jobs: int = 1
+) -> list[dict[str, object]]:
+    """Generate and build `n` missions, each in a subprocess with `timeout` seconds, `jobs`
+    at a time (rows in mission order)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = keep or Path(tmp)
+        folder.mkdir(parents=True, exist_ok=True)
+        gens = [mission_yaml(seed, i) for i in range(n)]
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            futures = [
+                pool.submit(_build_in_process, g, folder, Path(tmp) / "out" / g.name, timeout)
+                for g in gens
+            ]
+            return [f.result() for f in futures]
+
+
+def write_results(rows: list[dict[str, object]], n: int, seed: int) -> None:
+    counts = Counter(str(r["outcome"]) for r in rows)
+    secs = sorted(float(str(r["seconds"])) for r in rows)
+    RESULTS.mkdir(exist_ok=True)
+    data = {"n": n, "seed": seed, "counts": dict(sorted(counts.items())), "missions": rows}
+    (RESULTS / "sweep.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    lines = [
+        f"# Sweep: {n} generated missions (seed {seed})",
+        "",
+        "| outcome | count |",
+        "|---|---|",
+        *(f"| {k} | {v} |" for k, v in sorted(counts.items())),
+        "",
+        f"Build time: median {secs[len(secs) // 2]:.1f} s, max {secs[-1]:.1f} s." if secs else "",
+        "",
+        "| mission | spans | targets | stations | drones | horizon s | objective | outcome | s |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['name']} | {r['spans']} | {r['targets']} | {r['stations']} | {r['drones']} "
+            f"| {r['horizon_s']} | {r['objective']} | {r['outcome']} | {r['seconds']} |"
+        )
+    (RESULTS / "sweep.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> None:
+    """`make bench` entry (30 missions, seed 1) and the command line."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
+    p.add_argument("--n", type=int, default=30)
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--timeout", type=float, default=180.0)
+    p.add_argument("--jobs", type=int, default=1, help="builds at a time")
+    p.add_argument("--keep", type=Path, default=None, help="keep the mission files here")
+    p.add_argument("--one", nargs=2, metavar=("FILE", "OUT"), help=argparse.SUPPRESS)
+    args = p.parse_args([] if argv is None and __name__ != "__main__" else argv)
+    if args.one:
+        print(json.dumps(build_one(*args.one)))
+        return
+    rows = run_sweep(args.n, args.seed, args.timeout, args.keep, args.jobs)
+    write_results(rows, args.n, args.seed)
+
+
+if __name__ == "__main__":
+    main()
