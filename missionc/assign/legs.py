@@ -125,12 +125,26 @@ class LegTable:
     length: FloatArray
     detours: dict[tuple[int, int], FloatArray]
 
-    def times(self, v_max: FloatArray, a_max: FloatArray, period: float) -> NDArray[np.int64]:
-        """(m, n) leg times in whole periods for a drone with limits v_max, a_max (3,)."""
+    def times(
+        self,
+        v_max: FloatArray,
+        a_max: FloatArray,
+        period: float,
+        rise: float = 0.0,
+        drop: float = 0.0,
+    ) -> NDArray[np.int64]:
+        """(m, n) leg times in whole periods for a drone with limits v_max, a_max (3,).
+
+        `rise` and `drop` (metres) are vertical moves timed apart (the take-off climb from
+        the source, the landing flare to the destination): the leg is then flown from `rise`
+        above the source to `drop` above the destination."""
         delta = self.dst[None, :, :] - self.src[:, None, :]
+        delta[..., 2] += drop - rise
         secs = axis_time(delta, v_max, a_max)
         for (i, j), segs in sorted(self.detours.items()):
-            secs[i, j] = float(axis_time(segs.sum(axis=0), v_max, a_max))
+            total = segs.sum(axis=0)
+            total[2] = max(0.0, float(total[2]) - rise - drop)
+            secs[i, j] = float(axis_time(total, v_max, a_max))
         return periods(secs, period)
 
 

@@ -41,9 +41,13 @@ class Geometry:
     Lengths (metres, take-off from the station centre): `st` station→target (S, n), `tt`
     (n, n), `tn` target→node (n, K), `sn` station→node (S, K). Per drone d the same four in
     periods (`t_st[d]` ...), where legs leaving the drone's start station take the longer of
-    the leg from the centre and from the drone's pad. `pad_st` (D, n) and `pad_sn` (D, K)
-    are the lengths of first take-offs from the pads. `ready` (D,) is each drone's earliest
-    first take-off in periods (its `available_from` rounded up)."""
+    the leg from the centre and from the drone's pad. A leg leaving a station includes the
+    vertical take-off climb and a leg reaching a node the landing flare, timed as the
+    trajectory stage's columns (`missionc.trajectory.windows.climb_periods`,
+    `flare_periods`), the rest of the leg flown from the column's top to the flare's start.
+    `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
+    `ready` (D,) is each drone's earliest first take-off in periods (its `available_from`
+    rounded up)."""
 
     node_names: tuple[str, ...]
     n_stations: int
@@ -116,19 +120,25 @@ def geometry(mission: Mission) -> Geometry:
     start = np.array([index[d.start] for d in mission.drones], dtype=np.int64)
     home = np.array([index[d.home] for d in mission.drones], dtype=np.int64)
     tm = mission.timing
+    from missionc.trajectory.windows import climb_periods, climb_top, flare_periods, flare_top
+
+    rise, drop = climb_top(mission), flare_top(mission)
     t_st, t_tt, t_tn, t_sn = [], [], [], []
     for k, d in enumerate(mission.drones):
         v = np.array(d.v_max, dtype=np.float64)
         a = np.array(d.a_max, dtype=np.float64)
-        st = st_tab.times(v, a, tm.period)
-        sn = sn_tab.times(v, a, tm.period)
+        up, down = climb_periods(mission, d), flare_periods(mission, d)
+        st = up + st_tab.times(v, a, tm.period, rise=rise)
+        sn = up + sn_tab.times(v, a, tm.period, rise=rise, drop=drop) + down
         s0 = int(start[k])
-        st[s0] = np.maximum(st[s0], pt_tab.times(v, a, tm.period)[k])
-        sn[s0] = np.maximum(sn[s0], pn_tab.times(v, a, tm.period)[k])
+        st[s0] = np.maximum(st[s0], up + pt_tab.times(v, a, tm.period, rise=rise)[k])
+        sn[s0] = np.maximum(
+            sn[s0], up + pn_tab.times(v, a, tm.period, rise=rise, drop=drop)[k] + down
+        )
         t_st.append(st)
         t_sn.append(sn)
         t_tt.append(tt_tab.times(v, a, tm.period))
-        t_tn.append(tn_tab.times(v, a, tm.period))
+        t_tn.append(tn_tab.times(v, a, tm.period, drop=drop) + down)
     n_drones = len(mission.drones)
     return Geometry(
         node_names=tuple(names),

@@ -185,6 +185,17 @@ def climb_height(mission: Mission) -> float:
     return profile_for(mission.export.firmware).min_takeoff_climb + CLIMB_MARGIN
 
 
+def climb_top(mission: Mission) -> float:
+    """Height above the take-off spot where the first leg of a sortie starts (the column's
+    top, with a margin)."""
+    return climb_height(mission) + CLIMB_MARGIN
+
+
+def flare_top(mission: Mission) -> float:
+    """Height above the landing spot where the last leg of a sortie ends (the flare's start)."""
+    return column_half_width(mission) + LAND_FLARE + 3 * CLIMB_MARGIN
+
+
 def _sortie_columns(
     mission: Mission,
     drone: Drone,
@@ -296,7 +307,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
         )
         windows.extend(cols)
         if k_climb > k_here:
-            top = (here[0], here[1], here[2] + climb_height(mission) + CLIMB_MARGIN)
+            top = (here[0], here[1], here[2] + climb_top(mission))
             legs.append(Leg(here, top, k_here, k_climb, s.index))
             here, k_here = top, k_climb
         for v in s.visits:
@@ -306,8 +317,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             legs.append(Leg(here, target.box.center, k_here, ka, s.index))
             here, k_here = target.box.center, kb
         if k_flare < k_land:
-            w = column_half_width(mission)
-            flare: Vec3 = (spot[0], spot[1], spot[2] + w + LAND_FLARE + 3 * CLIMB_MARGIN)
+            flare: Vec3 = (spot[0], spot[1], spot[2] + flare_top(mission))
             legs.append(Leg(here, flare, k_here, k_flare, s.index))
             here, k_here = flare, k_flare
         legs.append(Leg(here, spot, k_here, k_land, s.index))

@@ -34,7 +34,7 @@ def test_paper_mockup_reserve_works_only_when_needed() -> None:
     m = load_mission(FIXTURES / "paper_mockup.yaml")
     short = dataclasses.replace(
         m,
-        timing=dataclasses.replace(m.timing, horizon=100.0),
+        timing=dataclasses.replace(m.timing, horizon=105.0),
         objective=Objective(kind=ObjectiveKind.DISTANCE),
     )
     plan = assign(short)
