@@ -238,6 +238,9 @@ class _Mip:
     model: pyo.ConcreteModel
     pairs: list[tuple[int, int]]
     n_cuts: int = 0
+    uncovered: bool = False
+    """A row that no given column enters cannot hold (e.g. a target no pair covers): the MIP
+    over these pairs is infeasible."""
 
 
 def build_mip(layout: Layout, pairs: list[tuple[int, int]]) -> _Mip:
@@ -266,9 +269,11 @@ def build_mip(layout: Layout, pairs: list[tuple[int, int]]) -> _Mip:
             rows[row].append((v, m.f[k]))
     lo, hi = layout.row_bounds()
     m.rows = pyo.ConstraintList()
+    uncovered = False
     for i, terms in enumerate(rows):
         expr = sum(v * var for v, var in terms)  # type: ignore[operator, misc]
         if not terms:
+            uncovered |= not (lo[i] <= 0.0 <= hi[i])
             continue
         if lo[i] == hi[i]:
             m.rows.add(expr == float(lo[i]))
@@ -280,7 +285,7 @@ def build_mip(layout: Layout, pairs: list[tuple[int, int]]) -> _Mip:
     obj += sum(float(c[3]) * m.f[k] for k, c in enumerate(fixed) if c[3])
     m.obj = pyo.Objective(expr=obj, sense=pyo.minimize)
     m.cuts = pyo.ConstraintList()
-    return _Mip(m, pairs)
+    return _Mip(m, pairs, uncovered=uncovered)
 
 
 def _components(layout: Layout, chosen: list[tuple[int, int]], d: int) -> list[set[int]]:
@@ -316,6 +321,8 @@ def solve_mip(
 ) -> tuple[str, list[tuple[int, int]], float, float]:
     """Solve with connectivity cuts added until every drone's sorties chain. Returns status,
     chosen pairs, objective and HiGHS's bound."""
+    if mip.uncovered:
+        return "infeasible", [], float("inf"), float("inf")
     opt = Highs()
     p = layout.pool
     while True:
