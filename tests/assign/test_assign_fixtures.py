@@ -85,7 +85,7 @@ def test_mc301_says_by_how_much_and_who() -> None:
         assign(short)
     (diag,) = err.value.diagnostics
     assert diag.code == "MC301"
-    assert "8 s too long" in diag.message and "`d3`" in diag.message
+    assert "12 s too long" in diag.message and "`d3`" in diag.message
     assert diag.span == short.drone("d3").span
     assert any("no plan can finish before" in n for n in diag.notes)
 
