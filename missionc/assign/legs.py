@@ -37,6 +37,23 @@ def axis_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatA
     return np.asarray(t.max(axis=-1), dtype=np.float64)
 
 
+STEP_DV = 15.0 / 8.0 * math.sqrt(3.0) / 5.0
+"""Largest velocity change per period of the trajectory's primitives, in units of a_max·T
+(v_k = v_{k−1} + (15/8)·δ/T with |δ| ≤ a_max·T²·√3/5)."""
+
+
+def fastest_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatArray:
+    """Seconds to move |delta| (…, 3) per axis from rest to rest at best, maximum over the axes:
+    the trapezoid profile at v_max with the primitives' largest acceleration
+    `STEP_DV`·a_max (what the trajectory NLP can fly; `axis_time` is an estimate above it)."""
+    d = np.abs(delta)
+    acc = STEP_DV * a_max
+    cruise = d >= v_max * v_max / acc
+    with np.errstate(invalid="ignore"):
+        t = np.where(cruise, d / v_max + v_max / acc, 2.0 * np.sqrt(d / acc))
+    return np.asarray(t.max(axis=-1), dtype=np.float64)
+
+
 def periods(seconds: FloatArray | float, period: float) -> NDArray[np.int64]:
     """Seconds rounded up to whole periods (a hair of tolerance against float noise)."""
     return np.ceil(np.asarray(seconds, dtype=np.float64) / period - 1e-9).astype(np.int64)
@@ -132,19 +149,22 @@ class LegTable:
         period: float,
         rise: float = 0.0,
         drop: float = 0.0,
+        fastest: bool = False,
     ) -> NDArray[np.int64]:
         """(m, n) leg times in whole periods for a drone with limits v_max, a_max (3,).
 
         `rise` and `drop` (metres) are vertical moves timed apart (the take-off climb from
         the source, the landing flare to the destination): the leg is then flown from `rise`
-        above the source to `drop` above the destination."""
+        above the source to `drop` above the destination. With `fastest`, the times are
+        `fastest_time` instead of the `axis_time` estimate."""
+        time_of = fastest_time if fastest else axis_time
         delta = self.dst[None, :, :] - self.src[:, None, :]
         delta[..., 2] += drop - rise
-        secs = axis_time(delta, v_max, a_max)
+        secs = time_of(delta, v_max, a_max)
         for (i, j), segs in sorted(self.detours.items()):
             total = segs.sum(axis=0)
             total[2] = max(0.0, float(total[2]) - rise - drop)
-            secs[i, j] = float(axis_time(total, v_max, a_max))
+            secs[i, j] = float(time_of(total, v_max, a_max))
         return periods(secs, period)
 
 

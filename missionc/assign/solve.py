@@ -220,8 +220,10 @@ def _joint(
     )
     if _ok(res_d):
         chosen = res_d.chosen
+    # a makespan is a whole number of periods: so is its bound (LP values carry float noise)
+    bound = float(np.ceil(res.bound - 1e-6)) if np.isfinite(res.bound) else res.bound
     return Outcome(
-        chosen, res.objective * period, res.bound * period, res.status, "joint", res.n_columns
+        chosen, res.objective * period, bound * period, res.status, "joint", res.n_columns
     )
 
 

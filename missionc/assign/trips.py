@@ -41,10 +41,11 @@ class Geometry:
     Lengths (metres, take-off from the station centre): `st` station→target (S, n), `tt`
     (n, n), `tn` target→node (n, K), `sn` station→node (S, K). Per drone d the same four in
     periods (`t_st[d]` ...), where legs leaving the drone's start station take the longer of
-    the leg from the centre and from the drone's pad. A leg leaving a station includes the
-    vertical take-off climb and a leg reaching a node the landing flare, timed as the
-    trajectory stage's columns (`missionc.trajectory.windows.climb_periods`,
-    `flare_periods`), the rest of the leg flown from the column's top to the flare's start.
+    the leg from the centre and from the drone's pad. A leg leaving a station leaves room for
+    the vertical take-off climb and a leg reaching a node for the landing flare, as the
+    trajectory stage flies them (`missionc.trajectory.windows.climb_periods`,
+    `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`)
+    from the column's top to the flare's start, and one period more.
     `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
     `ready` (D,) is each drone's earliest first take-off in periods (its `available_from`
     rounded up)."""
@@ -95,6 +96,25 @@ def _rank(mission: Mission, centres: FloatArray) -> IntArray:
     return rank
 
 
+def _column_times(
+    tab: LegTable,
+    v: FloatArray,
+    a: FloatArray,
+    period: float,
+    climb: tuple[float, int],
+    flare: tuple[float, int],
+) -> IntArray:
+    """Leg times of `tab` in periods: the estimate, but with a take-off climb (height, periods;
+    height 0 for none) and a landing flare, at least their periods plus the fastest flight
+    between the column's top and the flare's start, and one period more."""
+    est = tab.times(v, a, period)
+    if not (climb[0] or flare[0]):
+        return est
+    rest = tab.times(v, a, period, rise=climb[0], drop=flare[0], fastest=True)
+    cols = (climb[1] if climb[0] else 0) + (flare[1] if flare[0] else 0)
+    return np.asarray(np.maximum(est, cols + rest + 1), dtype=np.int64)
+
+
 def geometry(mission: Mission) -> Geometry:
     """All leg lengths and per-drone leg times of a mission."""
     boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
@@ -128,17 +148,17 @@ def geometry(mission: Mission) -> Geometry:
         v = np.array(d.v_max, dtype=np.float64)
         a = np.array(d.a_max, dtype=np.float64)
         up, down = climb_periods(mission, d), flare_periods(mission, d)
-        st = up + st_tab.times(v, a, tm.period, rise=rise)
-        sn = up + sn_tab.times(v, a, tm.period, rise=rise, drop=drop) + down
+
+        no_climb, no_flare, climb, flare = (0.0, up), (0.0, down), (rise, up), (drop, down)
+        st = _column_times(st_tab, v, a, tm.period, climb, no_flare)
+        sn = _column_times(sn_tab, v, a, tm.period, climb, flare)
         s0 = int(start[k])
-        st[s0] = np.maximum(st[s0], up + pt_tab.times(v, a, tm.period, rise=rise)[k])
-        sn[s0] = np.maximum(
-            sn[s0], up + pn_tab.times(v, a, tm.period, rise=rise, drop=drop)[k] + down
-        )
+        st[s0] = np.maximum(st[s0], _column_times(pt_tab, v, a, tm.period, climb, no_flare)[k])
+        sn[s0] = np.maximum(sn[s0], _column_times(pn_tab, v, a, tm.period, climb, flare)[k])
         t_st.append(st)
         t_sn.append(sn)
         t_tt.append(tt_tab.times(v, a, tm.period))
-        t_tn.append(tn_tab.times(v, a, tm.period, drop=drop) + down)
+        t_tn.append(_column_times(tn_tab, v, a, tm.period, no_climb, flare))
     n_drones = len(mission.drones)
     return Geometry(
         node_names=tuple(names),

@@ -187,12 +187,13 @@ def climb_height(mission: Mission) -> float:
 
 def climb_top(mission: Mission) -> float:
     """Height above the take-off spot where the first leg of a sortie starts (the column's
-    top, with a margin)."""
+    top, with a margin; `drone_windows` adds the same terms to the spot's height)."""
     return climb_height(mission) + CLIMB_MARGIN
 
 
 def flare_top(mission: Mission) -> float:
-    """Height above the landing spot where the last leg of a sortie ends (the flare's start)."""
+    """Height above the landing spot where the last leg of a sortie ends (the flare's start;
+    `drone_windows` adds the same terms to the spot's height)."""
     return column_half_width(mission) + LAND_FLARE + 3 * CLIMB_MARGIN
 
 
@@ -307,7 +308,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
         )
         windows.extend(cols)
         if k_climb > k_here:
-            top = (here[0], here[1], here[2] + climb_top(mission))
+            top = (here[0], here[1], here[2] + climb_height(mission) + CLIMB_MARGIN)
             legs.append(Leg(here, top, k_here, k_climb, s.index))
             here, k_here = top, k_climb
         for v in s.visits:
@@ -317,7 +318,8 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             legs.append(Leg(here, target.box.center, k_here, ka, s.index))
             here, k_here = target.box.center, kb
         if k_flare < k_land:
-            flare: Vec3 = (spot[0], spot[1], spot[2] + flare_top(mission))
+            w = column_half_width(mission)
+            flare: Vec3 = (spot[0], spot[1], spot[2] + w + LAND_FLARE + 3 * CLIMB_MARGIN)
             legs.append(Leg(here, flare, k_here, k_flare, s.index))
             here, k_here = flare, k_flare
         legs.append(Leg(here, spot, k_here, k_land, s.index))

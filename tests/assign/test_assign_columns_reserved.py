@@ -1,4 +1,5 @@
-"""Leg times reserve the take-off climb and the landing flare the trajectory stage flies.
+"""Leg times leave room for the take-off climb and landing flare the trajectory stage flies:
+at least the column periods plus the fastest flight between them.
 
 Test data: tests/assign/data/short_climb.yaml (a reduced sweep mission whose first legs are
 short and whose drones climb faster than PX4's take-off speed).
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from missionc.assign import assign
-from missionc.assign.legs import axis_time, periods
+from missionc.assign.legs import fastest_time, periods
 from missionc.syntax.load import load_mission
 from missionc.trajectory import optimise
 from missionc.trajectory.windows import (
@@ -39,12 +40,14 @@ def test_first_and_last_legs_leave_room_for_the_columns() -> None:
             assert s.visits
             first = np.array(mission.target(s.visits[0].target).box.center)
             top = here + np.array([0.0, 0.0, climb_top(mission)])
-            need = climb_periods(mission, drone) + int(periods(axis_time(first - top, v, a), T))
+            fly = int(periods(fastest_time(first - top, v, a), T))
+            need = climb_periods(mission, drone) + fly
             assert round((s.visits[0].start - s.takeoff) / T) >= need
             last = np.array(mission.target(s.visits[-1].target).box.center)
             spot = np.array(landing_spot(mission, drone, s.end_station))
             flare = spot + np.array([0.0, 0.0, flare_top(mission)])
-            need = int(periods(axis_time(flare - last, v, a), T)) + flare_periods(mission, drone)
+            fly = int(periods(fastest_time(flare - last, v, a), T))
+            need = fly + flare_periods(mission, drone)
             assert round((s.land - s.visits[-1].end) / T) >= need
             here = spot
             flown += 1

@@ -34,7 +34,7 @@ def test_paper_mockup_reserve_works_only_when_needed() -> None:
     m = load_mission(FIXTURES / "paper_mockup.yaml")
     short = dataclasses.replace(
         m,
-        timing=dataclasses.replace(m.timing, horizon=105.0),
+        timing=dataclasses.replace(m.timing, horizon=100.0),
         objective=Objective(kind=ObjectiveKind.DISTANCE),
     )
     plan = assign(short)
@@ -85,8 +85,10 @@ def test_mc301_says_by_how_much_and_who() -> None:
         assign(short)
     (diag,) = err.value.diagnostics
     assert diag.code == "MC301"
-    assert "12 s too long" in diag.message and "`d3`" in diag.message
-    assert diag.span == short.drone("d3").span
+    assert "8 s too long" in diag.message
+    # the drone that finishes last (the quickest plan has ties: any of them may be named)
+    (last,) = [d.name for d in short.drones if f"drone `{d.name}` finishes last" in diag.message]
+    assert diag.span == short.drone(last).span
     assert any("no plan can finish before" in n for n in diag.notes)
 
 
