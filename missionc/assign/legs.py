@@ -8,7 +8,9 @@ A leg is the straight segment when it clears every obstacle box expanded by `DET
 otherwise it climbs vertically to a cruise height above every box it would cross, flies
 level and descends ("over the top"), raising the cruise height until all three segments
 clear the boxes. The time of a detoured leg is the per-axis estimate of its summed per-axis
-travel (the axes move together, as in the straight case).
+travel (the axes move together, as in the straight case). No leg is timed below
+`fastest_time`, the rest-to-rest flight the trajectory's primitives can achieve at best (the
+estimate's acceleration term is below it on short legs at low acceleration limits).
 """
 
 from __future__ import annotations
@@ -156,8 +158,13 @@ class LegTable:
         `rise` and `drop` (metres) are vertical moves timed apart (the take-off climb from
         the source, the landing flare to the destination): the leg is then flown from `rise`
         above the source to `drop` above the destination. With `fastest`, the times are
-        `fastest_time` instead of the `axis_time` estimate."""
-        time_of = fastest_time if fastest else axis_time
+        `fastest_time`; else the `axis_time` estimate, but never below `fastest_time` (the
+        estimate's acceleration term is below what the primitives can fly)."""
+
+        def time_of(d: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray:
+            quick = fastest_time(d, v, a)
+            return quick if fastest else np.maximum(axis_time(d, v, a), quick)
+
         delta = self.dst[None, :, :] - self.src[:, None, :]
         delta[..., 2] += drop - rise
         secs = time_of(delta, v_max, a_max)
