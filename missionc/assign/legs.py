@@ -8,7 +8,9 @@ A leg is the straight segment when it clears every obstacle box expanded by `DET
 otherwise it climbs vertically to a cruise height above every box it would cross, flies
 level and descends ("over the top"), raising the cruise height until all three segments
 clear the boxes. The time of a detoured leg is the per-axis estimate of its summed per-axis
-travel (the axes move together, as in the straight case).
+travel (the axes move together, as in the straight case). No leg is timed below
+`fastest_time`, the rest-to-rest flight the trajectory's primitives can achieve at best (the
+estimate's acceleration term is below it on short legs at low acceleration limits).
 """
 
 from __future__ import annotations
@@ -34,6 +36,23 @@ def axis_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatA
     t = max(15/8 |Δ| / v_max, sqrt(60 c (2c² − 3c + 1) |Δ| / a_max))."""
     d = np.abs(delta)
     t = np.maximum(15.0 / 8.0 * d / v_max, np.sqrt(_ACC_FACTOR * d / a_max))
+    return np.asarray(t.max(axis=-1), dtype=np.float64)
+
+
+STEP_DV = 15.0 / 8.0 * math.sqrt(3.0) / 5.0
+"""Largest velocity change per period of the trajectory's primitives, in units of a_max·T
+(v_k = v_{k−1} + (15/8)·δ/T with |δ| ≤ a_max·T²·√3/5)."""
+
+
+def fastest_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatArray:
+    """Seconds to move |delta| (…, 3) per axis from rest to rest at best, maximum over the axes:
+    the trapezoid profile at v_max with the primitives' largest acceleration
+    `STEP_DV`·a_max (what the trajectory NLP can fly; `axis_time` is an estimate above it)."""
+    d = np.abs(delta)
+    acc = STEP_DV * a_max
+    cruise = d >= v_max * v_max / acc
+    with np.errstate(invalid="ignore"):
+        t = np.where(cruise, d / v_max + v_max / acc, 2.0 * np.sqrt(d / acc))
     return np.asarray(t.max(axis=-1), dtype=np.float64)
 
 
@@ -125,12 +144,34 @@ class LegTable:
     length: FloatArray
     detours: dict[tuple[int, int], FloatArray]
 
-    def times(self, v_max: FloatArray, a_max: FloatArray, period: float) -> NDArray[np.int64]:
-        """(m, n) leg times in whole periods for a drone with limits v_max, a_max (3,)."""
+    def times(
+        self,
+        v_max: FloatArray,
+        a_max: FloatArray,
+        period: float,
+        rise: float = 0.0,
+        drop: float = 0.0,
+        fastest: bool = False,
+    ) -> NDArray[np.int64]:
+        """(m, n) leg times in whole periods for a drone with limits v_max, a_max (3,).
+
+        `rise` and `drop` (metres) are vertical moves timed apart (the take-off climb from
+        the source, the landing flare to the destination): the leg is then flown from `rise`
+        above the source to `drop` above the destination. With `fastest`, the times are
+        `fastest_time`; else the `axis_time` estimate, but never below `fastest_time` (the
+        estimate's acceleration term is below what the primitives can fly)."""
+
+        def time_of(d: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray:
+            quick = fastest_time(d, v, a)
+            return quick if fastest else np.maximum(axis_time(d, v, a), quick)
+
         delta = self.dst[None, :, :] - self.src[:, None, :]
-        secs = axis_time(delta, v_max, a_max)
+        delta[..., 2] += drop - rise
+        secs = time_of(delta, v_max, a_max)
         for (i, j), segs in sorted(self.detours.items()):
-            secs[i, j] = float(axis_time(segs.sum(axis=0), v_max, a_max))
+            total = segs.sum(axis=0)
+            total[2] = max(0.0, float(total[2]) - rise - drop)
+            secs[i, j] = float(time_of(total, v_max, a_max))
         return periods(secs, period)
 
 

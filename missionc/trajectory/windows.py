@@ -197,6 +197,18 @@ def climb_height(mission: Mission) -> float:
     return profile_for(mission.export.firmware).min_takeoff_climb + CLIMB_MARGIN
 
 
+def climb_top(mission: Mission) -> float:
+    """Height above the take-off spot where the first leg of a sortie starts (the column's
+    top, with a margin; `drone_windows` adds the same terms to the spot's height)."""
+    return climb_height(mission) + CLIMB_MARGIN
+
+
+def flare_top(mission: Mission) -> float:
+    """Height above the landing spot where the last leg of a sortie ends (the flare's start;
+    `drone_windows` adds the same terms to the spot's height)."""
+    return column_half_width(mission) + LAND_FLARE + 3 * CLIMB_MARGIN
+
+
 def _sortie_columns(
     mission: Mission,
     drone: Drone,

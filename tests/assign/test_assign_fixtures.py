@@ -85,8 +85,10 @@ def test_mc301_says_by_how_much_and_who() -> None:
         assign(short)
     (diag,) = err.value.diagnostics
     assert diag.code == "MC301"
-    assert "8 s too long" in diag.message and "`d3`" in diag.message
-    assert diag.span == short.drone("d3").span
+    assert "8 s too long" in diag.message
+    # the drone that finishes last (the quickest plan has ties: any of them may be named)
+    (last,) = [d.name for d in short.drones if f"drone `{d.name}` finishes last" in diag.message]
+    assert diag.span == short.drone(last).span
     assert any("no plan can finish before" in n for n in diag.notes)
 
 
