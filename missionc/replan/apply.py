@@ -53,16 +53,22 @@ def _site(mission: Mission, drone: str, p: Vec3) -> Station:
     """A landing site (a station of its own) on the ground as near under `p` as it can be:
     the nearest point (rings of `SITE_STEP`, 16 bearings) inside the workspace whose column
     from the ground to above `p` clears every obstacle (a drone above the wire must not
-    descend onto it) and every other drone's pad by the planned separation. Straight under
+    descend onto it), and every pad and landing spot of the other drones by the planned
+    separation. Straight under
     `p` when nothing is in the way, clamped to the workspace when nothing is clear."""
     ws, h = mission.workspace, LANDING_SITE_HALF
     gap = mission.safety.epsilon + autopilot_margin(mission) + SITE_MARGIN
     gamma = mission.safety.separation + 2 * autopilot_margin(mission)
     lo = np.asarray([o.box.lo for o in mission.obstacles], dtype=np.float64).reshape(-1, 3)
     hi = np.asarray([o.box.hi for o in mission.obstacles], dtype=np.float64).reshape(-1, 3)
-    pads = np.asarray(
-        [d.pad[:2] for d in mission.drones if d.name != drone], dtype=np.float64
-    ).reshape(-1, 2)
+    ground = [d.pad[:2] for d in mission.drones if d.name != drone]  # where others stand
+    ground += [
+        landing_spot(mission, d, st.name)[:2]
+        for d in mission.drones
+        for st in mission.stations
+        if d.name != drone and st.name != d.start
+    ]
+    pads = np.asarray(ground, dtype=np.float64).reshape(-1, 2)
     top = max(p[2], ws.lo[2] + 2 * h) + gap
 
     def clear(x: float, y: float) -> bool:
