@@ -201,13 +201,17 @@ def _build_one(
 @assign_options
 @click.option(
     "--contingencies",
+    is_flag=True,
+    help="Also replan the loss of every drone at every sortie boundary (verified replans under "
+    "DIR/<name>/contingencies/), tabulated in the terminal and the manifest.",
+)
+@click.option(
+    "--contingency-depth",
+    "depth",
     type=click.Choice(["replan", "assign"]),
-    is_flag=False,
-    flag_value="replan",
-    default=None,
-    help="Also replan the loss of every drone at every sortie boundary: full verified replans "
-    "under DIR/<name>/contingencies/ (replan, the default), or the reassignment only "
-    "(assign, quick). Tabulated in the terminal and the manifest.",
+    default="replan",
+    show_default=True,
+    help="With --contingencies: full replans, or the reassignment only (quick, no files).",
 )
 @click.option(
     "--formulation",
@@ -225,7 +229,8 @@ def build(
     time_limit: float | None,
     gap: float | None,
     formulation: str | None,
-    contingencies: str | None,
+    contingencies: bool,
+    depth: str,
     fmt: str,
 ) -> None:
     """Build mission FILES into verified autopilot missions, an MCAP log and a manifest."""
@@ -236,7 +241,8 @@ def build(
         # one mission: its contingency replans use the jobs; several: the missions do
         inner = jobs if len(files) == 1 else 1
         jobs_args = [
-            (f, out, options, emit, check_only, jobs == 1, contingencies, inner) for f in files
+            (f, out, options, emit, check_only, jobs == 1, depth if contingencies else None, inner)
+            for f in files
         ]
         results: list[api.BuildResult] = []
         errors: list[Diagnostic] = []

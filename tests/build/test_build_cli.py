@@ -152,3 +152,20 @@ def test_manifest_records_the_event_replans(mockup_build: Path) -> None:
     inner_artefacts = inner["artefacts"]
     assert isinstance(inner_artefacts, dict)
     assert inner_artefacts["replan.json"] == hashlib.sha256(replan_json).hexdigest()
+
+
+def test_quick_contingencies_with_the_flag_before_the_file(tmp_path: Path) -> None:
+    r = run_cli(
+        "build",
+        "--contingencies",
+        "--contingency-depth",
+        "assign",
+        str(MOCKUP),
+        "-o",
+        str(tmp_path),
+    )
+    assert r.returncode == 0, r.stderr
+    folder = tmp_path / "paper_mockup"
+    table = json.loads((folder / "manifest.json").read_bytes())["contingencies"]
+    assert table["mode"] == "assign" and not (folder / "contingencies").exists()
+    assert all(row["outcome"] == "assignment only" for row in table["rows"])
