@@ -7,6 +7,7 @@ differences between the files on disk and a fresh build.
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import tempfile
@@ -40,14 +41,38 @@ def write_atomically(target: Path, files: dict[str, bytes]) -> None:
         raise
 
 
+def _crew_replans(target: Path, files: dict[str, bytes]) -> set[str]:
+    """Folders `replan/<event>/` on disk that the build does not make: replans written by
+    `missionc replan` after it (their manifest has a `replan` section)."""
+    out: set[str] = set()
+    root = target / "replan"
+    if not root.is_dir():
+        return out
+    for sub in sorted(root.iterdir()):
+        rel = f"replan/{sub.name}"
+        if f"{rel}/manifest.json" in files or not (sub / "manifest.json").is_file():
+            continue
+        try:
+            doc = json.loads((sub / "manifest.json").read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        if isinstance(doc, dict) and "replan" in doc:
+            out.add(rel + "/")
+    return out
+
+
 def differences(target: Path, files: dict[str, bytes]) -> list[str]:
-    """Relative paths that are missing, extra or changed on disk (unstable files ignored)."""
+    """Relative paths that are missing, extra or changed on disk (unstable files ignored).
+    The replans `missionc replan` wrote into the folder after the build are not the build's
+    files: they are not counted as extra."""
     target = Path(target)
     on_disk = (
         {str(p.relative_to(target)) for p in target.rglob("*") if p.is_file()}
         if target.is_dir()
         else set()
     )
+    crew = _crew_replans(target, files)
+    on_disk = {rel for rel in on_disk if not any(rel.startswith(c) for c in crew)}
     out = []
     for rel in sorted(set(files) | on_disk):
         if rel in UNSTABLE:

@@ -51,6 +51,11 @@ def test_check_detects_stale_artefacts(mockup_build: Path, tmp_path: Path) -> No
     r = run_cli("build", "--check", str(MOCKUP), "-o", str(copy), "--emit-ir", "plan,stl")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "up to date" in r.stdout
+    # a crew's replan in the folder is not the build's: still up to date
+    r = run_cli("replan", str(copy / "paper_mockup"), "--event", "d2 fails at 50")
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = run_cli("build", "--check", str(MOCKUP), "-o", str(copy), "--emit-ir", "plan,stl")
+    assert r.returncode == 0 and "up to date" in r.stdout, r.stdout + r.stderr
     (copy / "paper_mockup" / "manifest.json").write_text("{}\n")
     (copy / "paper_mockup" / "extra.txt").write_text("x")
     r = run_cli("build", "--check", str(MOCKUP), "-o", str(copy), "--emit-ir", "plan,stl")
