@@ -127,7 +127,7 @@ def _event_replans(
             continue
         folder = replan_folder(event)
         files.update({f"{folder}/{rel}": data for rel, data in out.items()})
-        lines.append(f"event {event.name}: {result.summary()}")
+        lines.append(result.summary())
         rho = result.verdict.robustness
         section[event.name] = {
             "folder": folder,
