@@ -134,6 +134,7 @@ def solve_refined(
     dense = dict(constant)
     dense.update({d: _dense(mission, *start[d]) for d in group})
     terms = Terms()
+    reference = {d: dense[d] for d in group}
     update_terms(terms, mission, group, dense, stride, settings.nearness)
     name = "nlp_" + "_".join(group)
 
@@ -156,7 +157,7 @@ def solve_refined(
         dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
         if not _neglected_tighter(mission, sol, dense, terms):
             break
-        update_terms(terms, mission, group, dense, stride, settings.nearness)
+        update_terms(terms, mission, group, dense, stride, settings.nearness, reference=reference)
         sol = solve({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol
 

@@ -53,17 +53,33 @@ def _runs(mask: BoolArray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(d == 1).tolist(), np.flatnonzero(d == -1).tolist(), strict=True))
 
 
-def choose_faces(margins: FloatArray, mask: BoolArray) -> IntArray:
+def choose_faces(
+    margins: FloatArray, mask: BoolArray, reference: FloatArray | None = None
+) -> IntArray:
     """Face per sample (−1 where not masked): per run the face with the largest minimum
-    margin when it is positive over the whole run, else the best face of each sample."""
+    margin when it is positive over the whole run. Else (the path enters the box, or no face
+    clears the whole run) the faces of `reference` [K, 6], the margins of a path that goes
+    around the box (the initial guess), chosen by the same rule where it clears the box:
+    the best faces of a path inside the box can switch between opposite faces (below, then
+    above), which no path can satisfy. Where the reference is inside too (or absent), the
+    best face of each sample."""
     faces = np.full(margins.shape[0], -1, dtype=np.int64)
     for a, b in _runs(mask):
         worst = margins[a:b].min(axis=0)
         f = int(np.argmax(worst))
         if worst[f] > 0.0:
             faces[a:b] = f
-        else:
-            faces[a:b] = np.argmax(margins[a:b], axis=1)
+            continue
+        best = np.argmax(margins[a:b], axis=1)
+        if reference is not None:
+            ref = reference[a:b]
+            ref_worst = ref.min(axis=0)
+            g = int(np.argmax(ref_worst))
+            if ref_worst[g] > 0.0:
+                best = np.full(b - a, g, dtype=np.int64)
+            else:
+                best = np.where(ref.max(axis=1) > 0.0, np.argmax(ref, axis=1), best)
+        faces[a:b] = best
     return faces
 
 
@@ -91,9 +107,11 @@ def update_terms(
     nlp_stride: int,
     near: Nearness,
     threshold_scale: float = 1.0,
+    reference: Mapping[str, FloatArray] | None = None,
 ) -> int:
     """Add the terms the positions `dense` (every drone, [K, 3]) come near; returns how many
-    were added. Faces already chosen are kept."""
+    were added. Faces already chosen are kept; new obstacle faces fall back on the faces of
+    the drone's `reference` positions [K, 3] (its initial guess) where `choose_faces` says."""
     added = 0
     ws = mission.workspace
     lo, hi = np.asarray(ws.lo), np.asarray(ws.hi)
@@ -111,6 +129,7 @@ def update_terms(
             added += int(new.sum())
         terms.workspace[name] = new
         per_obs = terms.obstacles.setdefault(name, {})
+        ref = None if reference is None else reference.get(name)
         for q, obs in enumerate(mission.obstacles):
             close = box_distance(p, obs.box) < near.near_obstacle * threshold_scale
             faces = per_obs.get(q)
@@ -118,7 +137,8 @@ def update_terms(
                 faces = np.full(p.shape[0], -1, dtype=np.int64)
             fresh = close & (faces < 0)
             if fresh.any():
-                chosen = choose_faces(face_margins(p, obs.box), fresh)
+                ref_m = None if ref is None else face_margins(ref, obs.box)
+                chosen = choose_faces(face_margins(p, obs.box), fresh, ref_m)
                 faces = np.where(fresh, chosen, faces)
                 added += int(fresh.sum())
                 per_obs[q] = faces
