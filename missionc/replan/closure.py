@@ -65,10 +65,9 @@ def without_stations(mission: Mission, closed: Collection[str]) -> Mission:
 
 def _redirect(
     mission: Mission, trajectory: Trajectory, s: Sortie, t: float, velocity: Vec3, closed: str
-) -> tuple[Sortie, Vec3] | None:
+) -> Sortie | None:
     """`s` (in flight at t with `velocity`, landing in `closed`) landing in the open station
-    it reaches first after its last install, and where it stands there; None when no
-    station is open."""
+    it reaches first after its last install; None when no station is open."""
     timing = mission.timing
     drone = mission.drone(s.drone)
     t_pin = math.floor(t / timing.period + 1e-9) * timing.period
@@ -82,7 +81,7 @@ def _redirect(
         origin = position_at(traj, timing.period, timing.sample_period, t_pin)
         stop = max(abs(v) / a for v, a in zip(velocity, drone.a_max, strict=True))
     flare = flare_periods(mission, drone) * timing.period
-    best: tuple[float, str, Vec3] | None = None
+    best: tuple[float, str] | None = None
     for st in mission.stations:
         if st.name == closed:
             continue
@@ -91,12 +90,12 @@ def _redirect(
         land = ceil_period(start_time + secs + 2 * stop + flare, timing.period) + (
             SLACK_PERIODS * timing.period
         )
-        if best is None or (land, st.name) < (best[0], best[1]):
-            best = (land, st.name, spot)
+        if best is None or (land, st.name) < best:
+            best = (land, st.name)
     if best is None:
         return None
-    land, name, spot = best
-    return dataclasses.replace(s, end_station=name, land=land, refill_end=land), spot
+    land, name = best
+    return dataclasses.replace(s, end_station=name, land=land, refill_end=land)
 
 
 def close_station(
@@ -164,9 +163,8 @@ def close_station(
                 if s.end_station != c:
                     out.append(s)
                     continue
-                got = _redirect(mission, trajectory, s, t, states[s.drone].velocity, c)
-                assert got is not None  # another station exists
-                new, _ = got
+                new = _redirect(mission, trajectory, s, t, states[s.drone].velocity, c)
+                assert new is not None  # another station exists
                 if new.land > horizon + 1e-9:
                     sink.error(
                         "MC601",
