@@ -1,15 +1,16 @@
 """What every kind of event produces, and the pieces the kinds share.
 
 `Applied` is an event applied to a built plan (the input of reassignment and merging);
-`leg_seconds` the flight time of one leg around the obstacles, `final_sortie` a sortie made its
-drone's last, `candidates` the drones that can take new work after the event.
+`leg_seconds` the flight time of one leg around the obstacles, `with_homes` drones given a new
+home, `final_sortie` a sortie made its drone's last, `candidates` the drones that can take new
+work after the event.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Collection
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,6 +64,16 @@ def leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
     pieces = np.diff(np.stack(pts), axis=0)
     secs = axis_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max))
     return float(np.sum(secs))
+
+
+def with_homes(mission: Mission, homes: Mapping[str, str]) -> Mission:
+    """`mission` with the drones of `homes` ending their day in the station given."""
+    if not homes:
+        return mission
+    drones = tuple(
+        dataclasses.replace(d, home=homes[d.name]) if d.name in homes else d for d in mission.drones
+    )
+    return dataclasses.replace(mission, drones=drones)
 
 
 def final_sortie(s: Sortie) -> Sortie:

@@ -30,7 +30,13 @@ from missionc.ir.mission import (
 )
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds
+from missionc.replan.applied import (
+    Applied,
+    candidates,
+    final_sortie,
+    leg_seconds,
+    with_homes,
+)
 from missionc.replan.closure import close_station
 from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
 from missionc.trajectory.windows import (
@@ -146,10 +152,7 @@ def _cut_failed(
     if kept:
         kept[-1] = final_sortie(kept[-1])
     final = kept[-1].end_station if kept else mission.drone(st.drone).start
-    drones = tuple(
-        dataclasses.replace(d, home=final) if d.name == st.drone else d for d in new_mission.drones
-    )
-    new_mission = dataclasses.replace(new_mission, drones=drones)
+    new_mission = with_homes(new_mission, {st.drone: final})
     return (
         new_mission,
         DronePlan(st.drone, dp.start_station, final, tuple(kept)),
@@ -270,13 +273,8 @@ def _delay(
     dp = plan.drone_plan(event.drone)
     cut = DronePlan(event.drone, dp.start_station, final, tuple(keep))
     left = tuple(v.target for s in drop for v in s.visits)
-    new_mission = mission
-    if final != mission.drone(event.drone).home:
-        drones = tuple(
-            dataclasses.replace(d, home=final) if d.name == event.drone else d
-            for d in mission.drones
-        )
-        new_mission = dataclasses.replace(mission, drones=drones)
+    rehomed = final != mission.drone(event.drone).home
+    new_mission = with_homes(mission, {event.drone: final} if rehomed else {})
     kept = tuple(cut if p.drone == event.drone else p for p in plan.drones)
     cands = candidates(mission, kept, trajectory, event.drone, t, reserve_delay)
     return Applied(

@@ -26,7 +26,7 @@ from missionc.diagnostics import DiagnosticSink, did_you_mean
 from missionc.ir.mission import Event, Mission, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds
+from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
 from missionc.replan.state import ceil_period, fleet_state, position_at
 from missionc.trajectory.windows import flare_periods, landing_spot
 
@@ -191,16 +191,13 @@ def close_station(
         if dropped or end != dp.final_station:
             homes[dp.drone] = end
         kept.append(DronePlan(dp.drone, dp.start_station, end, tuple(out)))
-    drones = tuple(
-        dataclasses.replace(d, home=homes[d.name]) if d.name in homes else d for d in mission.drones
-    )
     order = {q.name: i for i, q in enumerate(mission.targets)}
     left.sort(key=lambda x: order[x[0]])
     plans = tuple(kept)
     return Applied(
         event,
         t,
-        dataclasses.replace(mission, drones=drones),
+        with_homes(mission, homes),
         plans,
         tuple(q for q, _ in left),
         tuple(left),
