@@ -89,6 +89,8 @@ class BuildResult:
     """One line per event of the mission file: what its replan did, or why it failed."""
     warnings: tuple[Diagnostic, ...] = ()
     contingencies: str | None = None
+    changes: str | None = None
+    """With `check_only` and stale files: what changed, as `missionc diff` says it."""
 
 
 def _event_replans(
@@ -154,6 +156,17 @@ def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
         elif kind == "trajectory" and state.trajectory is not None:
             out["ir/trajectory.json"] = dump_ir(state.trajectory)
     return out
+
+
+def _review_views(files: dict[str, bytes], ctx: BuildContext) -> dict[str, bytes]:
+    """`pictures/` and `report.html` of the build and of its event replans."""
+    from missionc.review.views import build_views
+
+    ctx.progress("pictures and report")
+    start = time.perf_counter()
+    views = build_views(files)
+    ctx.timings["review"] = time.perf_counter() - start
+    return views
 
 
 def plan_json(path: str | Path, options: BuildOptions) -> str:
@@ -236,6 +249,7 @@ def build(
             files["manifest.json"], sections=sections, files=later
         )
         files.update(later)
+    files.update(_review_views(files, ctx))
     results = {
         "mission": state.mission.name,
         "source": str(Path(path).resolve()),
@@ -250,8 +264,13 @@ def build(
     files["build_results.json"] = (json.dumps(results, indent=2, sort_keys=True) + "\n").encode()
     folder = Path(out_dir) / state.mission.name
     stale: tuple[str, ...] = ()
+    changes = None
     if check_only:
         stale = tuple(differences(folder, files))
+        if stale:
+            from missionc.review.api import change_summary
+
+            changes = change_summary(folder, files)
     else:
         write_atomically(folder, files)
     return BuildResult(
@@ -263,6 +282,7 @@ def build(
         tuple(replans),
         tuple(warnings),
         table_text,
+        changes,
     )
 
 
@@ -295,6 +315,9 @@ def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path
             closed=b.closed,
         )
         folder = Path(build_dir) / replan_folder(event)
+        from missionc.review.views import review_files
+
+        files.update(review_files(files, str(folder)))
         write_atomically(folder, files)
         summary = result.summary() + chain + (f"\nnote: {b.note}" if b.note else "")
         out.append((folder, summary))

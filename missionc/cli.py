@@ -27,6 +27,7 @@ from missionc.diagnostics import (
 )
 from missionc.ir.mission import Formulation
 from missionc.pipeline import BuildOptions
+from missionc.review.commands import diff_cmd, dump_cmd
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -280,6 +281,9 @@ def build(
                     click.echo(f"{r.mission}: artefacts in {r.folder} are stale:")
                     for line in r.stale:
                         click.echo(f"  {line}")
+                    if r.changes:
+                        click.echo(f"{r.mission}: what changed")
+                        click.echo("\n".join(f"  {line}" for line in r.changes.splitlines()))
                 else:
                     click.echo(f"{r.mission}: artefacts in {r.folder} are up to date")
             else:
@@ -350,6 +354,10 @@ def explain_cmd(code: str | None) -> None:
         click.echo(f"unknown diagnostic code {code!r}; `missionc explain` lists them", err=True)
         sys.exit(2)
     click.echo(text.rstrip())
+
+
+main.add_command(diff_cmd)
+main.add_command(dump_cmd)
 
 
 if __name__ == "__main__":
