@@ -3,8 +3,8 @@
 Input: the bytes of an MCAP file. Output: lines `topic<TAB>log time (s, 9 decimals)<TAB>
 canonical JSON of the message` (numbers written as the file wrote them), in log-time order
 (ties by topic, then by sequence), after one line per metadata record
-(`metadata<TAB>name<TAB>JSON`). A message that is not JSON is shown by its encoding, size and sha256. The CRCs are checked: a damaged file is an error,
-not a shorter text.
+(`metadata<TAB>name<TAB>JSON`). A message that is not JSON is shown by its encoding, size
+and sha256. The CRCs are checked: a damaged file is an error, not a shorter text.
 """
 
 from __future__ import annotations
