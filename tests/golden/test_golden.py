@@ -2,8 +2,9 @@
 
 `make golden` (MISSIONC_UPDATE_GOLDEN=1) rewrites the files under tests/golden/<mission>/.
 Text artefacts are compared whole; the MCAP log by its channels, message counts and a digest
-of each channel's messages; dense trajectories (`trajectory.csv`, `state/trajectory.json`)
-by row or waypoint count and digest (their size would drown a review diff).
+of each channel's messages; pictures by their size, text labels and sha256; the report with
+its inline pictures replaced by their sha256; dense trajectories (`trajectory.csv`,
+`state/trajectory.json`) by row or waypoint count and digest (their size would drown a review diff).
 `build_results.json` is excluded: it is the one unstable file.
 """
 
@@ -13,6 +14,7 @@ import hashlib
 import io
 import json
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -53,6 +55,20 @@ def canonical_text(rel: str, data: bytes) -> str:
             f"rows\t{len(rows)}\nheader\t{rows[0]}\nfirst\t{rows[1] if len(rows) > 1 else ''}"
             f"\nlast\t{rows[-1]}\nsha256\t{hashlib.sha256(data).hexdigest()}\n"
         )
+    if rel.endswith(".svg"):
+        text = data.decode("utf-8")
+        labels = re.findall(r">([^<>\n]+)</text>", text)
+        return (
+            f"bytes\t{len(data)}\npaths\t{text.count('<path')}\nlabels\t{' | '.join(labels)}"
+            f"\nsha256\t{hashlib.sha256(data).hexdigest()}\n"
+        )
+    if rel.endswith(".html"):
+        text = data.decode("utf-8")
+        svgs = re.findall(r"<svg.*?</svg>", text, flags=re.S)
+        for svg in svgs:
+            digest = hashlib.sha256(svg.encode()).hexdigest()[:16]
+            text = text.replace(svg, f"<svg sha256={digest}/>")
+        return text.replace("><", ">\n<")
     return data.decode("utf-8")
 
 

@@ -2,7 +2,8 @@
 
 `data/pair.yaml` is one station, two drones and three explicit targets (a build takes about
 a second). The edits: target `c` moved 5 m north, drone `d2`'s capacity 2 → 1, the
-separation 1 → 2 m. Each variant keeps the mission's name, so `build --check` of a variant
+separation 1 → 2 m; and a comment added (no
+change to the mission). Each variant keeps the mission's name, so `build --check` of a variant
 compares it with the base build's folder.
 """
 
@@ -26,6 +27,7 @@ EDITS = {
     ),
     "capacity": ("{name: d2, start: st, capacity: 2,", "{name: d2, start: st, capacity: 1,"),
     "separation": ("separation: 1.0 m", "separation: 2.0 m"),
+    "comment": ("mission: pair\n", "# reviewed\nmission: pair\n"),
 }
 
 

@@ -25,6 +25,13 @@ def test_unchanged_rebuild_is_no_change_and_exit_0(pair_builds: dict[str, Path])
     assert "no changes" in r.stdout
 
 
+def test_comment_only_edit_is_no_change(pair_builds: dict[str, Path]) -> None:
+    d = _diff(pair_builds, "base", "comment")
+    assert not d.changed
+    (manifest,) = [f for f in d.artefacts.files if f.path == "manifest.json"]
+    assert [field for field, _a, _b in manifest.fields] == ["mission.source_sha256"]
+
+
 def test_target_moved_5_m(pair_builds: dict[str, Path]) -> None:
     d = _diff(pair_builds, "base", "moved")
     assert d.changed

@@ -81,31 +81,36 @@ def draw_timeline(fig: Any, builds: list[tuple[BuildData, Look]], colours: dict[
     ax.set_yticks([t for t, _ in ticks], [n for _, n in ticks])
     ax.set_ylim(-0.6, len(drones) - 0.4)
     end = 0.0
+    labelled: set[tuple[str, float]] = set()
     for b, look in builds:
         end = max(end, b.horizon)
         ax.axvline(b.horizon, color="#444444", lw=1.0, ls=look.linestyle)
-        ax.annotate(
-            f"horizon {b.horizon:g} s",
-            (b.horizon, len(drones) - 0.4),
-            fontsize=7,
-            ha="right",
-            va="bottom",
-            xytext=(-2, 1),
-            textcoords="offset points",
-        )
-        for ev in b.events:
-            ax.axvline(ev.time, color=EVENT, lw=1.0, ls=look.linestyle, alpha=look.alpha)
+        if ("horizon", b.horizon) not in labelled:
+            labelled.add(("horizon", b.horizon))
             ax.annotate(
-                ev.name,
-                (ev.time, -0.6),
+                f"horizon {b.horizon:g} s",
+                (b.horizon, len(drones) - 0.4),
                 fontsize=7,
-                color=EVENT,
-                rotation=90,
                 ha="right",
                 va="bottom",
-                xytext=(-1, 2),
+                xytext=(-2, 1),
                 textcoords="offset points",
             )
+        for ev in b.events:
+            ax.axvline(ev.time, color=EVENT, lw=1.0, ls=look.linestyle, alpha=look.alpha)
+            if (ev.name, ev.time) not in labelled:
+                labelled.add((ev.name, ev.time))
+                ax.annotate(
+                    ev.name,
+                    (ev.time, -0.6),
+                    fontsize=7,
+                    color=EVENT,
+                    rotation=90,
+                    ha="right",
+                    va="bottom",
+                    xytext=(-1, 2),
+                    textcoords="offset points",
+                )
     ax.set_xlim(0.0, end * 1.01)
     ax.set_xlabel("mission time (s)")
     ax.grid(axis="y", visible=False)
