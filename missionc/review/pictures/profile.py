@@ -15,7 +15,7 @@ from matplotlib.patches import Rectangle
 from missionc.review.build_data import BuildData
 from missionc.review.pictures.line_axis import LineAxis, line_axis
 from missionc.review.pictures.paths import flight_paths, target_drones
-from missionc.review.pictures.style import STATION, TOWER, UNASSIGNED, WIRE, Look
+from missionc.review.pictures.style import STATION, TOWER, UNASSIGNED, WIRE, Look, margins
 
 
 def _box(
@@ -91,6 +91,7 @@ def draw_profile_plan(
 
 def draw_profile(fig: Any, builds: list[tuple[BuildData, Look]], colours: dict[str, str]) -> None:
     ax = fig.add_subplot()
+    margins(fig, left=0.75, right=1.05)
     compare = len(builds) > 1
     axis = line_axis(builds[-1][0].scene)
     draw_profile_scene(ax, builds[-1][0], axis)

@@ -77,7 +77,15 @@ def figure(width: float, height: float) -> Iterator[Any]:
     from matplotlib.figure import Figure
 
     with matplotlib.rc_context(cast(Any, RC)):
-        yield Figure(figsize=(width, height), dpi=100, layout="constrained")
+        yield Figure(figsize=(width, height), dpi=100)
+
+
+def margins(fig: Any, left: float, right: float, bottom: float = 0.5, top: float = 0.35) -> None:
+    """Fixed margins in inches (a constrained layout would cost a third of the drawing)."""
+    width, height = fig.get_size_inches()
+    fig.subplots_adjust(
+        left=left / width, right=1 - right / width, bottom=bottom / height, top=1 - top / height
+    )
 
 
 def svg_bytes(fig: Any) -> bytes:

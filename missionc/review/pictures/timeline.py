@@ -11,7 +11,7 @@ from typing import Any
 
 from missionc.review.build_data import BuildData
 from missionc.review.pictures.paths import timeline_blocks
-from missionc.review.pictures.style import EVENT, Look
+from missionc.review.pictures.style import EVENT, Look, margins
 
 LANE = 0.8
 
@@ -69,6 +69,7 @@ def draw_lane(
 
 def draw_timeline(fig: Any, builds: list[tuple[BuildData, Look]], colours: dict[str, str]) -> None:
     ax = fig.add_subplot()
+    margins(fig, left=0.85, right=0.25)
     drones = sorted(colours)
     compare = len(builds) > 1
     ticks: list[tuple[float, str]] = []

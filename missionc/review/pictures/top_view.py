@@ -20,6 +20,7 @@ from missionc.review.pictures.style import (
     UNASSIGNED,
     WIRE,
     Look,
+    margins,
 )
 
 
@@ -92,6 +93,7 @@ def draw_plan(ax: Any, b: BuildData, colours: dict[str, str], look: Look, compar
 
 def draw_top_view(fig: Any, builds: list[tuple[BuildData, Look]], colours: dict[str, str]) -> None:
     ax = fig.add_subplot()
+    margins(fig, left=0.75, right=1.05)
     compare = len(builds) > 1
     draw_scene(ax, builds[-1][0])
     for b, look in builds:
