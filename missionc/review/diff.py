@@ -373,7 +373,12 @@ def manifest_fields(old: bytes, new: bytes) -> tuple[tuple[str, str, str], ...]:
 
 def _file_diff(path: str, old: bytes, new: bytes, tol: Tolerances) -> FileDiff:
     if path.endswith(".waypoints"):
-        items = item_changes(old, new, tol.position, tol.time)
+        try:
+            items = item_changes(old, new, tol.position, tol.time)
+        except (ValueError, UnicodeDecodeError) as exc:  # edited by hand, truncated
+            return FileDiff(
+                path, "changed", True, fields=(("text", "QGC WPL", f"unreadable: {exc}"),)
+            )
         return FileDiff(path, "changed", bool(items), items=items)
     if path == "manifest.json":
         fields = manifest_fields(old, new)

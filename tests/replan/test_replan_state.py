@@ -32,6 +32,7 @@ from missionc.ir.state import (
 from missionc.ir.trajectory import SolverReport, Trajectory
 from missionc.replan import parse_event, replan_files, replan_folder
 from missionc.replan.build import load_build, read_build
+from missionc.review.views import review_files
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -207,6 +208,7 @@ def test_build_and_replan_command_give_the_same_replan(mockup_build: Path, tmp_p
     m, p, tr = load_build(mockup_build)
     [event] = [e for e in m.events if e.name == "d1_lost"]
     _, files = replan_files(m, p, tr, event, tool_version=__version__)
+    files.update(review_files(files))  # the pictures and report every build adds
     assert sorted(files) == sorted(built_files)
     assert [k for k in files if files[k] != built_files[k]] == []
     # the same event typed on the command line, replanned in a copy of the build folder
@@ -219,8 +221,14 @@ def test_build_and_replan_command_give_the_same_replan(mockup_build: Path, tmp_p
     assert sorted(cli_files) == sorted(built_files)
     differ = [k for k in cli_files if cli_files[k] != built_files[k]]
     # both name the event (d1_lost, or one made from the text): replan.json, the MCAP log's
-    # event notes, and the manifest (which also hashes the two)
-    assert sorted(differ) == ["manifest.json", "replan.json", "trajectory.mcap"]
+    # event notes, the manifest (which also hashes the two), the report and the timeline
+    assert sorted(differ) == [
+        "manifest.json",
+        "pictures/timeline.svg",
+        "replan.json",
+        "report.html",
+        "trajectory.mcap",
+    ]
     assert _messages(cli_files["trajectory.mcap"]) == _messages(built_files["trajectory.mcap"])
     a, b = json.loads(cli_files["replan.json"]), json.loads(built_files["replan.json"])
     assert a["event"].pop("name") != b["event"].pop("name")
