@@ -11,8 +11,6 @@ import difflib
 import math
 from dataclasses import dataclass
 
-from missionc.emit.items import Cmd
-
 EARTH_RADIUS = 6_378_137.0
 """WGS84 equatorial radius (m): converts a latitude/longitude difference into metres."""
 
@@ -33,6 +31,8 @@ class WplItem:
     @property
     def label(self) -> str:
         """The row as a person reads it: command name, parameters, coordinates."""
+        from missionc.emit.items import Cmd  # (the emit package is heavy to import)
+
         try:
             name = Cmd(self.command).name
         except ValueError:
