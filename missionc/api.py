@@ -160,10 +160,10 @@ def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
 
 def _review_views(files: dict[str, bytes], ctx: BuildContext) -> dict[str, bytes]:
     """`pictures/` and `report.html` of the build and of its event replans."""
+    ctx.progress("pictures and report")
+    start = time.perf_counter()  # matplotlib's import included: a build pays it once
     from missionc.review.views import build_views
 
-    ctx.progress("pictures and report")
-    start = time.perf_counter()
     views = build_views(files)
     ctx.timings["review"] = time.perf_counter() - start
     return views
