@@ -2,26 +2,10 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parents[2]
-MOCKUP = ROOT / "fixtures" / "paper_mockup.yaml"
-
-
-def run_cli(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess[str]:
-    """`missionc ARGS` in a fresh process (as CI runs it), with CI=true."""
-    return subprocess.run(
-        [sys.executable, "-m", "missionc.cli", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        env={"CI": "true", "PATH": "/usr/bin:/bin"},
-        timeout=900,
-    )
+from build_cases import MOCKUP, run_cli
 
 
 @pytest.fixture(scope="session")

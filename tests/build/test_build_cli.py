@@ -7,7 +7,7 @@ import json
 import shutil
 from pathlib import Path
 
-from conftest import MOCKUP, ROOT, run_cli
+from build_cases import MOCKUP, ROOT, run_cli
 
 
 def _files(folder: Path) -> dict[str, bytes]:

@@ -6,7 +6,7 @@ import json
 import shutil
 from pathlib import Path
 
-from conftest import ROOT, edited, run_cli
+from review_cases import ROOT, edited, run_cli
 
 from missionc.review import api
 from missionc.review.diff import BuildDiff

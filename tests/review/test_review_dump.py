@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import run_cli
+from review_cases import run_cli
 
 from missionc.review.dump import dump_mcap
 

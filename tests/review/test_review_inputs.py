@@ -7,9 +7,9 @@ import json
 import shutil
 from pathlib import Path
 
-from conftest import run_cli
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from review_cases import run_cli
 
 from missionc.review.mission_items import item_changes, parse_wpl
 
