@@ -273,7 +273,10 @@ def _plan_facts(b: BuildData) -> str:
 def render_report(b: BuildData, pictures: Mapping[str, bytes]) -> bytes:
     """The page of one build; `pictures` maps file names (`top.svg`, ...) to SVG bytes."""
     m = b.manifest
-    title = f"{m['mission']['name']}: build report"
+    event = b.replan_event
+    title = f"{m['mission']['name']}: " + (
+        f"replan after {event.name} (t = {event.time:g} s)" if event else "build report"
+    )
     figures = "".join(
         f'<figure>{inline_svg(svg)}<figcaption class="muted">{escape(name)}</figcaption></figure>'
         for name, svg in pictures.items()

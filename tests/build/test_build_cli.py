@@ -9,6 +9,8 @@ from pathlib import Path
 
 from build_cases import MOCKUP, ROOT, run_cli
 
+from missionc.review.build_files import is_derived
+
 
 def _files(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
@@ -145,8 +147,10 @@ def test_manifest_records_the_event_replans(mockup_build: Path) -> None:
     artefacts = manifest["artefacts"]
     assert isinstance(artefacts, dict)
     for p in sub.rglob("*"):
-        if p.is_file():  # every file of the replan is hashed in the build's manifest
-            rel = str(p.relative_to(mockup_build))
+        rel = str(p.relative_to(mockup_build))
+        # every file of the replan is hashed in the build's manifest, but the views drawn
+        # from them (pictures, report), which no manifest hashes
+        if p.is_file() and not is_derived(str(p.relative_to(sub))):
             assert artefacts[rel] == hashlib.sha256(p.read_bytes()).hexdigest(), rel
     inner = _valid_manifest((sub / "manifest.json").read_bytes())
     record = inner["replan"]
