@@ -29,7 +29,7 @@ from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
 from missionc.syntax.load import load_mission, load_mission_text
 from missionc.trajectory import TrajectorySettings, optimise_logged
-from missionc.trajectory.primitives import energy
+from missionc.vehicle.primitives import energy
 from missionc.verify import verify
 
 HERE = Path(__file__).resolve().parent

@@ -22,7 +22,7 @@ from missionc.emit.waypoints import cruise_window, deviation, path_positions, re
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
-from missionc.trajectory.primitives import sample
+from missionc.vehicle.primitives import sample
 from missionc.verify.safety import check_safety
 
 FloatArray = NDArray[np.float64]

@@ -2,7 +2,7 @@
 
 Per drone, waypoints (position and velocity) every `period` seconds from t = 0 to the
 horizon; between waypoints the motion is the quintic motion primitive of METHOD.md
-(zero boundary acceleration), which `missionc.trajectory.primitives` samples densely.
+(zero boundary acceleration), which `missionc.vehicle.primitives` samples densely.
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ import numpy as np
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
-from missionc.trajectory.primitives import sample
+from missionc.vehicle.primitives import sample
 
 
 @dataclass(frozen=True, slots=True)

@@ -31,7 +31,6 @@ from missionc.ir.trajectory import DroneTrajectory, SolverReport, Trajectory
 from missionc.trajectory.epigraph import GroupSolution, solve_group
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
-from missionc.trajectory.primitives import sample_arrays, samples_per_period
 from missionc.trajectory.terms import Nearness, Terms, face_margins, update_terms
 from missionc.trajectory.windows import (
     DroneWindows,
@@ -40,6 +39,7 @@ from missionc.trajectory.windows import (
     n_periods,
     parked_samples,
 )
+from missionc.vehicle.primitives import sample_arrays, samples_per_period
 from missionc.verify.safety import closest_approach
 
 FloatArray = NDArray[np.float64]

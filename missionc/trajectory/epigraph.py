@@ -31,7 +31,6 @@ from numpy.typing import NDArray
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.trajectory import SolverReport
 from missionc.trajectory.layout import Layout, Rows
-from missionc.trajectory.primitives import ENERGY_GAIN, VELOCITY_GAIN
 from missionc.trajectory.requirements import add_requirement_rows
 from missionc.trajectory.terms import Terms, face_margins
 from missionc.trajectory.windows import (
@@ -41,6 +40,7 @@ from missionc.trajectory.windows import (
     fixed_waypoints,
     parked_samples,
 )
+from missionc.vehicle.primitives import ENERGY_GAIN, VELOCITY_GAIN
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

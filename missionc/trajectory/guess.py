@@ -15,8 +15,8 @@ from numpy.typing import NDArray
 
 from missionc.assign.legs import Obstacles, axis_time, detour
 from missionc.ir.mission import Drone, Mission
-from missionc.trajectory.primitives import VELOCITY_GAIN
 from missionc.trajectory.windows import DroneWindows
+from missionc.vehicle.primitives import VELOCITY_GAIN
 
 FloatArray = NDArray[np.float64]
 

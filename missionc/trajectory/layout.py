@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.trajectory.primitives import shape_position
+from missionc.vehicle.primitives import shape_position
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]

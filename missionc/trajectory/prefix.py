@@ -34,8 +34,8 @@ from missionc.trajectory.coupling import (
 )
 from missionc.trajectory.epigraph import GroupSolution
 from missionc.trajectory.guess import drone_guess, obstacle_set
-from missionc.trajectory.primitives import VELOCITY_GAIN
 from missionc.trajectory.windows import DroneWindows, all_windows, n_periods
+from missionc.vehicle.primitives import VELOCITY_GAIN
 
 FloatArray = NDArray[np.float64]
 

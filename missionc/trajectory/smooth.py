@@ -37,9 +37,9 @@ from missionc.stl.smooth import SmoothOptions, casadi_robustness, smooth_clauses
 from missionc.trajectory.epigraph import RHO_CAP, GroupSolution, build_rows
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
-from missionc.trajectory.primitives import ENERGY_GAIN, sample_arrays, sampling_matrices
 from missionc.trajectory.terms import Terms
 from missionc.trajectory.windows import all_windows, n_periods
+from missionc.vehicle.primitives import ENERGY_GAIN, sample_arrays, sampling_matrices
 
 if TYPE_CHECKING:
     from missionc.trajectory.coupling import StageLog, TrajectorySettings

@@ -1,6 +1,6 @@
 """The verifier: Mission + Plan + Trajectory → Verdict.
 
-1. Samples every drone's primitives at T_s (`missionc.trajectory.primitives.sample`).
+1. Samples every drone's primitives at T_s (`missionc.vehicle.primitives.sample`).
 2. Exact robustness of φ = `lower(mission)` (not the schedule-specialised spec, so the verdict
    does not depend on how the schedule was fixed) on those samples with the plan's payload,
    per clause with its worst time and drone (`missionc.stl.robustness.evaluate`).
@@ -25,7 +25,7 @@ from missionc.ir.verdict import Verdict
 from missionc.stl.lower import lower
 from missionc.stl.robustness import SpecResult, evaluate
 from missionc.stl.signals import Signals, signals_from_plan
-from missionc.trajectory.primitives import sample
+from missionc.vehicle.primitives import sample
 from missionc.verify.limits import check_limits
 from missionc.verify.safety import check_safety
 

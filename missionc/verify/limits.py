@@ -20,7 +20,7 @@ from missionc.diagnostics import Diagnostic
 from missionc.ir.mission import Mission
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
 from missionc.ir.verdict import LimitCheck
-from missionc.trajectory.primitives import PEAK_ACCEL_GAIN, VELOCITY_GAIN, delta
+from missionc.vehicle.primitives import PEAK_ACCEL_GAIN, VELOCITY_GAIN, delta
 
 FloatArray = NDArray[np.float64]
 

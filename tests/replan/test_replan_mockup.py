@@ -16,7 +16,7 @@ from missionc.ir.mission import DroneRole, Event, EventKind, FailureMode, Missio
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.replan import ReplanResult, parse_event, replan, replan_artefacts
-from missionc.trajectory.primitives import sample
+from missionc.vehicle.primitives import sample
 
 
 @cache

@@ -15,9 +15,9 @@ from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Firmware, Mission
 from missionc.ir.plan import Plan
 from missionc.trajectory import optimise
-from missionc.trajectory.primitives import sample
 from missionc.trajectory.terms import face_margins
 from missionc.trajectory.windows import column_half_width
+from missionc.vehicle.primitives import sample
 from missionc.verify import verify
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"

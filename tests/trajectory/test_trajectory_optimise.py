@@ -13,7 +13,7 @@ from missionc.diagnostics import MissionError
 from missionc.ir.mission import Formulation
 from missionc.ir.plan import Visit
 from missionc.trajectory import TrajectorySettings, optimise, optimise_logged
-from missionc.trajectory.primitives import VELOCITY_GAIN, delta
+from missionc.vehicle.primitives import VELOCITY_GAIN, delta
 from missionc.verify import verify
 
 
@@ -64,7 +64,7 @@ def test_energy_weight_lowers_energy(solved) -> None:  # type: ignore[no-untyped
     m, plan, t0, _ = solved
     assert m.objective.energy_weight == 0.0
     m1 = dataclasses.replace(m, objective=dataclasses.replace(m.objective, energy_weight=0.1))
-    from missionc.trajectory.primitives import energy
+    from missionc.vehicle.primitives import energy
 
     def total(traj):  # type: ignore[no-untyped-def]
         return sum(
