@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from missionc import kinematics, powerline
+from missionc import powerline
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.formula import Formula
 from missionc.ir.mission import (
@@ -46,6 +46,7 @@ from missionc.ir.mission import Export as ExportOptions
 from missionc.ir.span import Span
 from missionc.syntax.units import Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
+from missionc.vehicle.legtime import leg_time
 
 FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
 
@@ -686,10 +687,8 @@ def _check_horizon(
         best = math.inf
         centre = t.box.center
         for d in active:
-            go = kinematics.leg_time(d.pad, centre, d.v_max, d.a_max)
-            back = min(
-                kinematics.leg_time(centre, s.box.center, d.v_max, d.a_max) for s in stations
-            )
+            go = leg_time(d.pad, centre, d.v_max, d.a_max)
+            back = min(leg_time(centre, s.box.center, d.v_max, d.a_max) for s in stations)
             best = min(best, d.available_from + go + timing.t_install + back)
         if best > worst[0]:
             worst = (best, t)

@@ -21,23 +21,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from missionc.vehicle.legtime import axis_time
+
 FloatArray = NDArray[np.float64]
 
 DETOUR_MARGIN = 0.1
 """Default metres kept between a detour and the obstacle box it goes over (the boxes of
 towers and wires already include their clearance)."""
-
-_C = (math.sqrt(3.0) - 1.0) / (2.0 * math.sqrt(3.0))
-_ACC_FACTOR = 60.0 * _C * (2.0 * _C * _C - 3.0 * _C + 1.0)
-
-
-def axis_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatArray:
-    """Seconds to move |delta| (…, 3) per axis, maximum over the axes (METHOD.md estimate):
-    t = max(15/8 |Δ| / v_max, sqrt(60 c (2c² − 3c + 1) |Δ| / a_max))."""
-    d = np.abs(delta)
-    t = np.maximum(15.0 / 8.0 * d / v_max, np.sqrt(_ACC_FACTOR * d / a_max))
-    return np.asarray(t.max(axis=-1), dtype=np.float64)
-
 
 STEP_DV = 15.0 / 8.0 * math.sqrt(3.0) / 5.0
 """Largest velocity change per period of the trajectory's primitives, in units of a_max·T

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from missionc.assign.legs import axis_time, detour
+from missionc.assign.legs import detour
 from missionc.ir.mission import DroneRole, Event, Mission, Vec3
 from missionc.ir.plan import DronePlan, Sortie
 from missionc.ir.trajectory import Trajectory
@@ -23,6 +23,7 @@ from missionc.replan.reassign import Candidate
 from missionc.replan.state import DroneState, ceil_period, position_at
 from missionc.trajectory.guess import obstacle_set
 from missionc.trajectory.windows import landing_spot
+from missionc.vehicle.legtime import axis_time
 
 LANDED_TOLERANCE = 0.1
 """m: how far outside its station's box a trajectory may be and still count as landed there."""

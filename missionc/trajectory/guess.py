@@ -13,9 +13,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.assign.legs import Obstacles, axis_time, detour
+from missionc.assign.legs import Obstacles, detour
 from missionc.ir.mission import Drone, Mission
 from missionc.trajectory.windows import DroneWindows
+from missionc.vehicle.legtime import axis_time
 from missionc.vehicle.primitives import VELOCITY_GAIN
 
 FloatArray = NDArray[np.float64]

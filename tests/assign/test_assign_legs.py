@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from missionc.assign.legs import Obstacles, axis_time, leg_table, periods, segments_hit
+from missionc.assign.legs import Obstacles, leg_table, periods, segments_hit
+from missionc.vehicle.legtime import axis_time
 
 
 def test_slab_test_hits_and_misses() -> None:

@@ -9,11 +9,12 @@ import math
 
 import numpy as np
 
-from missionc.assign.legs import axis_time, detour
+from missionc.assign.legs import detour
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.trajectory.guess import obstacle_set
 from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
+from missionc.vehicle.legtime import axis_time
 
 
 def simple_plan(
