@@ -15,7 +15,6 @@ from collections.abc import Mapping, Sequence
 
 from missionc.diagnostics import MissionError
 from missionc.emit.autopilot import build_sorties, check_flown, flown_positions, sample_fleet
-from missionc.emit.firmware import profile_for
 from missionc.emit.manifest import sortie_paths, write_manifest
 from missionc.emit.mcap_log import write_mcap
 from missionc.emit.qgc_plan import write_plan
@@ -26,6 +25,7 @@ from missionc.ir.plan import Plan
 from missionc.ir.state import state_files
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
+from missionc.vehicle.firmware import profile_for
 
 __all__ = ["emit_artefacts"]
 

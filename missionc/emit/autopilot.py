@@ -16,12 +16,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic
-from missionc.emit.firmware import profile_for, validate_items
+from missionc.emit.item_check import validate_items
 from missionc.emit.sortie_items import SortieMission, build_sortie, file_items, sortie_start
 from missionc.emit.waypoints import cruise_window, deviation, path_positions, reduce_sortie
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
+from missionc.vehicle.firmware import profile_for
 from missionc.vehicle.primitives import sample
 from missionc.verify.safety import check_safety
 

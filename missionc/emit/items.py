@@ -1,44 +1,18 @@
 """MAVLink mission items, as both file formats and the mission protocol carry them.
 
 Input: command numbers, frames, parameters and WGS84 coordinates. Output: `MissionItem`
-values that the writers (`wpl`, `qgc_plan`) and the firmware validator (`firmware`) share.
+values that the writers (`wpl`, `qgc_plan`) and the firmware validator (`item_check`) share.
+The command and frame numbers are `missionc.vehicle.mavlink`'s.
 Coordinates are held as integers of 1e-7 degree, exactly what MISSION_ITEM_INT transmits,
 so a file and an upload describe the same point.
 """
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
 
 from missionc.ir.span import Span
-
-
-class Cmd(enum.IntEnum):
-    """MAV_CMD values used or recognised by the emitter."""
-
-    NAV_WAYPOINT = 16
-    NAV_LOITER_TIME = 19
-    NAV_RETURN_TO_LAUNCH = 20
-    NAV_LAND = 21
-    NAV_TAKEOFF = 22
-    NAV_DELAY = 93
-    NAV_PAYLOAD_PLACE = 94
-    CONDITION_DELAY = 112
-    DO_CHANGE_SPEED = 178
-    DO_SET_SERVO = 183
-    DO_SET_ACTUATOR = 187
-    DO_GRIPPER = 211
-
-
-class Frame(enum.IntEnum):
-    """MAV_FRAME values."""
-
-    GLOBAL = 0  # altitude above mean sea level
-    MISSION = 2  # no coordinate
-    GLOBAL_RELATIVE_ALT = 3  # altitude above home
-    GLOBAL_TERRAIN_ALT = 10
-
+from missionc.vehicle.mavlink import Cmd
 
 NAV_COMMANDS = frozenset(
     {

@@ -12,10 +12,11 @@ The home position is `plannedHomePosition`, never an item.
 from __future__ import annotations
 
 from missionc.emit.canonical import canonical_json, e7_decimal
-from missionc.emit.firmware import FirmwareProfile
-from missionc.emit.items import Frame, MissionItem
+from missionc.emit.items import MissionItem
 from missionc.emit.sortie_items import SortieMission
 from missionc.ir.mission import Export
+from missionc.vehicle.firmware import FirmwareProfile
+from missionc.vehicle.mavlink import Frame
 
 VEHICLE_TYPE_QUADROTOR = 2
 ALTITUDE_MODE = {int(Frame.GLOBAL_RELATIVE_ALT): 1, int(Frame.GLOBAL): 2}

@@ -18,19 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from missionc.emit.firmware import FirmwareProfile
 from missionc.emit.geo import to_enu, to_geodetic
-from missionc.emit.items import (
-    GRIPPER_RELEASE,
-    SPEED_TYPE_GROUND,
-    Cmd,
-    Frame,
-    MissionItem,
-)
+from missionc.emit.items import GRIPPER_RELEASE, SPEED_TYPE_GROUND, MissionItem
 from missionc.emit.waypoints import NodeKind, SortiePath, with_positions
 from missionc.ir.mission import AltitudeMode, Mission
 from missionc.ir.plan import Sortie
 from missionc.ir.span import Span
+from missionc.vehicle.firmware import FirmwareProfile
+from missionc.vehicle.mavlink import Cmd, Frame
 
 SPEED_DECIMALS = 2
 HOLD_DECIMALS = 2

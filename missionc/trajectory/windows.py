@@ -24,11 +24,11 @@ from numpy.typing import NDArray
 
 from missionc.assign.legs import periods
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.emit.firmware import profile_for
 from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.span import Span
+from missionc.vehicle.firmware import profile_for
 from missionc.vehicle.legtime import axis_time
 
 FloatArray = NDArray[np.float64]

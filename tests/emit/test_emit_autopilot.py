@@ -132,8 +132,8 @@ def test_legs_faster_than_the_drone_are_mc503() -> None:
 
 def test_climb_slower_than_planned_waits_or_catches_up() -> None:
     """The take-off climbs at the firmware's speed: it waits at the top when it is early."""
-    from missionc.emit.firmware import ARDUPILOT, PX4
     from missionc.ir.mission import Firmware
+    from missionc.vehicle.firmware import ARDUPILOT, PX4
 
     for fw, profile in ((Firmware.ARDUPILOT, ARDUPILOT), (Firmware.PX4, PX4)):
         m, p, t, _v = S.build(firmware=fw)

@@ -13,10 +13,12 @@ from pymavlink import mavwp
 from missionc.diagnostics import MissionError
 from missionc.emit import emit_artefacts
 from missionc.emit.autopilot import build_sorties, sample_fleet
-from missionc.emit.firmware import ARDUPILOT, PX4, validate_items
-from missionc.emit.items import Cmd, Frame, MissionItem
+from missionc.emit.item_check import validate_items
+from missionc.emit.items import MissionItem
 from missionc.emit.sortie_items import file_items
 from missionc.ir.mission import AltitudeMode, Firmware
+from missionc.vehicle.firmware import ARDUPILOT, PX4
+from missionc.vehicle.mavlink import Cmd, Frame
 
 
 def _rows(data: bytes) -> list[list[str]]:
