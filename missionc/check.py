@@ -46,6 +46,7 @@ from missionc.ir.mission import Export as ExportOptions
 from missionc.ir.span import Span
 from missionc.syntax.units import Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
+from missionc.vehicle.clock import divides
 from missionc.vehicle.legtime import leg_time
 
 FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
@@ -439,8 +440,7 @@ def _timing(c: _Ctx, d: dict[str, Any]) -> Timing:
             ok = False
     if not ok:
         return Timing(1.0, 0.0, 0.0)
-    ratio = period / sample
-    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+    if not divides(sample, period):
         c.sink.error(
             "MC214",
             f"the sample period {sample:g} s does not divide the motion period {period:g} s",

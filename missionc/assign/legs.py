@@ -21,7 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.vehicle.legtime import axis_time
+# The clock's and the vehicle's leg-time estimate, named here for the assignment's modules.
+from missionc.vehicle.clock import periods as periods
+from missionc.vehicle.legtime import axis_time as axis_time
 
 FloatArray = NDArray[np.float64]
 
@@ -44,11 +46,6 @@ def fastest_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> Flo
     with np.errstate(invalid="ignore"):
         t = np.where(cruise, d / v_max + v_max / acc, 2.0 * np.sqrt(d / acc))
     return np.asarray(t.max(axis=-1), dtype=np.float64)
-
-
-def periods(seconds: FloatArray | float, period: float) -> NDArray[np.int64]:
-    """Seconds rounded up to whole periods (a hair of tolerance against float noise)."""
-    return np.ceil(np.asarray(seconds, dtype=np.float64) / period - 1e-9).astype(np.int64)
 
 
 def segments_hit(p: FloatArray, q: FloatArray, lo: FloatArray, hi: FloatArray) -> NDArray[np.bool_]:

@@ -41,6 +41,7 @@ from missionc.ir.plan import Plan
 from missionc.ir.verdict import Verdict
 from missionc.resources import SCHEMA_DIR
 from missionc.stl.signals import payload_signal
+from missionc.vehicle.clock import samples_per_period
 
 FloatArray = NDArray[np.float64]
 
@@ -150,7 +151,7 @@ def _messages(
     builds: Mapping[tuple[str, int], SortieBuild],
 ) -> list[tuple[int, str, bytes]]:
     t = fleet.times
-    stride = max(1, mission.timing.samples_per_period)
+    stride = max(1, samples_per_period(mission.timing.period, mission.timing.sample_period))
     coarse = np.arange(0, len(t), stride)
     msgs: list[tuple[int, str, bytes]] = [(0, "/scene", canonical_json(scene(mission, builds)))]
     names = sorted(fleet.drones)

@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from missionc.ir.mission import Vec3
 from missionc.ir.plan import Sortie
+from missionc.vehicle.clock import nearest_index
 
 FloatArray = NDArray[np.float64]
 
@@ -126,10 +127,6 @@ def _split(
     return kept
 
 
-def _index(time: float, sample_period: float) -> int:
-    return round(time / sample_period)
-
-
 def reduce_sortie(
     times: FloatArray,
     positions: FloatArray,
@@ -150,12 +147,13 @@ def reduce_sortie(
     The path lands when that descent ends, which may differ from the planned landing.
     `max_speed`: the fastest the drone may fly to catch up after a slow take-off."""
     pos = np.asarray(positions, dtype=np.float64)
-    i0 = _index(sortie.takeoff, sample_period)
-    i_land = _index(sortie.land, sample_period)
+    i0 = nearest_index(sortie.takeoff, sample_period)
+    i_land = nearest_index(sortie.land, sample_period)
     if not 0 <= i0 < i_land < len(times):
         raise ValueError(f"sortie {sortie.drone}#{sortie.index} lies outside the trajectory")
     holds = [
-        (_index(v.start, sample_period), _index(v.end, sample_period), v) for v in sortie.visits
+        (nearest_index(v.start, sample_period), nearest_index(v.end, sample_period), v)
+        for v in sortie.visits
     ]
     first = holds[0][0] if holds else i_land
     last = holds[-1][1] if holds else i0

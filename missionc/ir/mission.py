@@ -150,10 +150,6 @@ class Timing:
         if min(self.t_install, self.t_refill) < 0:
             raise ValueError("dwell times must not be negative")
 
-    @property
-    def samples_per_period(self) -> int:
-        return round(self.period / self.sample_period)
-
 
 @dataclass(frozen=True, slots=True)
 class Safety:

@@ -5,7 +5,7 @@ t = 0 (min over clauses) and per clause its value, the time and the drone of the
 decides it (the critical sample, found by following the argmin/argmax down the formula).
 
 Semantics on samples t_k = k·T_s (docs/stl.md): min for ∧/always, max for ∨/eventually,
-negation for ¬; a window [a, b] covers the sample offsets `sample_bounds(a, b, T_s)`, cut at
+negation for ¬; a window [a, b] covers the sample offsets `sample_span(a, b, T_s)`, cut at
 the last sample (an empty window gives always = +inf, eventually = −inf; the checker rejects
 formulas whose windows at t = 0 reach past the horizon). Discrete predicates are Boolean:
 +inf when they hold, −inf when they do not.
@@ -45,7 +45,8 @@ from missionc.ir.stl import (
 from missionc.ir.verdict import ClauseResult
 from missionc.stl.predicates import Sampler, drone_of
 from missionc.stl.signals import Signals
-from missionc.stl.windows import sample_bounds, sliding_max, sliding_min, until_unbounded
+from missionc.stl.windows import sliding_max, sliding_min, until_unbounded
+from missionc.vehicle.clock import sample_span
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -128,7 +129,7 @@ class Evaluator(Sampler):
         if isinstance(f, And | Or):
             return self._junction(f, idx)
         if isinstance(f, Always | Eventually):
-            ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+            ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
             return self.window(f.child, idx, ia, ib, isinstance(f, Always))
         if isinstance(f, Until):
             return self._until(f, idx)
@@ -245,7 +246,7 @@ class Evaluator(Sampler):
         return out
 
     def _until(self, f: Until, idx: IntArray) -> FloatArray:
-        ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+        ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
         out = np.full(idx.shape[0], -np.inf)
         if ia > ib:
             return out
@@ -275,7 +276,7 @@ class Evaluator(Sampler):
             i = int(np.argmin(here) if isinstance(f, And) else np.argmax(here))
             return self.trace(f.children[i], k)
         if isinstance(f, Always | Eventually):
-            ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+            ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
             is_min = isinstance(f, Always)
             hi = min(k + ib, self.k - 1)
             if k + ia > hi:
@@ -290,7 +291,7 @@ class Evaluator(Sampler):
         return value, k, drone_of(f)
 
     def _trace_until(self, f: Until, k: int) -> tuple[float, int, str | None]:
-        ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+        ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
         hi = min(k + ib, self.k - 1)
         if ia > ib or k + ia > hi:
             return -np.inf, k, None

@@ -61,7 +61,7 @@ from missionc.stl.backends import (
 )
 from missionc.stl.robustness import Evaluator
 from missionc.stl.signals import Signals
-from missionc.stl.windows import sample_bounds
+from missionc.vehicle.clock import sample_span
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -190,7 +190,7 @@ class _Smooth:
             m = self.b.hstack(cols) if len(cols) > 1 else cols[0]
             return self.smin(m) if isinstance(f, And) else self.smax(m)
         if isinstance(f, Always | Eventually):
-            ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+            ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
             m = self.window(f.child, idx, ia, ib, isinstance(f, Always))
             return self.smin(m) if isinstance(f, Always) else self.smax(m)
         assert isinstance(f, Until)
@@ -224,7 +224,7 @@ class _Smooth:
         return row.T
 
     def until(self, f: Until, idx: IntArray) -> Any:
-        ia, ib = sample_bounds(f.interval.lo, f.interval.hi, self.ts)
+        ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
         w = ib - ia + 1
         if ia > ib or idx.shape[0] * w * (ib + 1) > _UNTIL_LIMIT:
             if ia > ib:

@@ -1,7 +1,5 @@
 """Vectorised sample-window kernels shared by the exact evaluator.
 
-- `sample_bounds(lo, hi, ts)`: an interval in seconds → sample offsets [ia, ib]: the samples
-  t_j = t_k + j·T_s with t_k + lo ≤ t_j ≤ t_k + hi (a tolerance of 1e-9 samples).
 - `sliding_min/max(x, w)`: y[i] = min(x[i : i + w]) for i in 0 .. len(x) − w, by van Herk /
   Gil-Werman (block prefix and suffix minima, three passes, no loop over windows).
 - `until_unbounded(phi, psi)`: U[k] = max_{j ≥ k} min(psi[j], min phi[k .. j−1]) on a finite
@@ -11,17 +9,10 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
-
-
-def sample_bounds(lo: float, hi: float, ts: float) -> tuple[int, int]:
-    """Sample offsets [ia, ib] of the interval [lo, hi] (empty when ia > ib)."""
-    return math.ceil(lo / ts - 1e-9), math.floor(hi / ts + 1e-9)
 
 
 def sliding_min(x: FloatArray, w: int) -> FloatArray:

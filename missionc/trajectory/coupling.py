@@ -36,10 +36,10 @@ from missionc.trajectory.windows import (
     DroneWindows,
     all_windows,
     autopilot_margin,
-    n_periods,
     parked_samples,
 )
-from missionc.vehicle.primitives import sample_arrays, samples_per_period
+from missionc.vehicle.clock import n_periods, samples_per_period
+from missionc.vehicle.primitives import sample_arrays
 from missionc.verify.safety import closest_approach
 
 FloatArray = NDArray[np.float64]
@@ -129,7 +129,7 @@ def solve_refined(
     """Solve one group, adding the terms its solution comes near until none is neglected."""
     t = mission.timing
     per = samples_per_period(t.period, t.sample_period)
-    lay = Layout(group, n_periods(mission), per, t.period)
+    lay = Layout(group, n_periods(mission.timing), per, t.period)
     stride = _stride(mission, settings)
     dense = dict(constant)
     dense.update({d: _dense(mission, *start[d]) for d in group})
@@ -192,7 +192,7 @@ def _mover(
     it could not resolve that part of the conflict."""
     t = mission.timing
     per = samples_per_period(t.period, t.sample_period)
-    n = n_periods(mission)
+    n = n_periods(mission.timing)
     r = dense[a] - dense[b]
     dist, _ = closest_approach(r[:-1], r[1:])
     close = dist < mission.safety.separation + margin
@@ -266,7 +266,7 @@ def optimise_logged(
 
         return optimise_smooth(mission, plan, settings)
     t0 = time.perf_counter()
-    n = n_periods(mission)
+    n = n_periods(mission.timing)
     windows = all_windows(mission, plan)
     obs = obstacle_set(mission)
     guess = {d: drone_guess(mission, w, n, obs) for d, w in sorted(windows.items())}

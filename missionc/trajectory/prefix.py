@@ -34,7 +34,8 @@ from missionc.trajectory.coupling import (
 )
 from missionc.trajectory.epigraph import GroupSolution
 from missionc.trajectory.guess import drone_guess, obstacle_set
-from missionc.trajectory.windows import DroneWindows, all_windows, n_periods
+from missionc.trajectory.windows import DroneWindows, all_windows
+from missionc.vehicle.clock import n_periods
 from missionc.vehicle.primitives import VELOCITY_GAIN
 
 FloatArray = NDArray[np.float64]
@@ -80,7 +81,7 @@ def _guess(
     mission: Mission, w: DroneWindows, p0: FloatArray, v0: FloatArray, pin: int
 ) -> tuple[FloatArray, FloatArray]:
     """The plan-following guess after the pin, the base before it (dynamics from the pin)."""
-    n = n_periods(mission)
+    n = n_periods(mission.timing)
     p, _ = drone_guess(mission, w, n, obstacle_set(mission))
     p[: pin + 1] = p0[: pin + 1]
     v = np.zeros_like(p)

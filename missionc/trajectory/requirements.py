@@ -21,6 +21,7 @@ from missionc.ir.mission import Mission
 from missionc.ir.stl import Always, And, Bin, Clause, ClauseKind, Compare, InBox, Num, SExpr, Sig
 from missionc.stl.lower import lower_formula
 from missionc.trajectory.layout import Layout, Rows
+from missionc.vehicle.clock import sample_span
 
 FloatArray = NDArray[np.float64]
 _AXIS = {SignalKind.X: 0, SignalKind.Y: 1, SignalKind.Z: 2}
@@ -111,8 +112,7 @@ def add_requirement_rows(mission: Mission, lay: Layout, rows: Rows, nlp_stride: 
         margins = [m for m in margins if m.coef and {d for d, _ in m.coef} <= set(col)]
         if not margins:
             continue
-        k0 = int(np.ceil(f.interval.lo / T * per - 1e-9))
-        k1 = int(np.floor(min(f.interval.hi, lay.n * T) / T * per + 1e-9))
+        k0, k1 = sample_span(f.interval.lo, min(f.interval.hi, lay.n * T), T / per)
         idx = np.arange(k0 - k0 % nlp_stride, k1 + 1, nlp_stride)
         idx = idx[(idx >= 0) & (idx <= lay.n * per)]
         if idx.size == 0:

@@ -38,7 +38,8 @@ from missionc.trajectory.epigraph import RHO_CAP, GroupSolution, build_rows
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
 from missionc.trajectory.terms import Terms
-from missionc.trajectory.windows import all_windows, n_periods
+from missionc.trajectory.windows import all_windows
+from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.primitives import ENERGY_GAIN, sample_arrays, sampling_matrices
 
 if TYPE_CHECKING:
@@ -55,8 +56,8 @@ def optimise_smooth(
 
     t0 = time.perf_counter()
     timing = mission.timing
-    T, n = timing.period, n_periods(mission)
-    per = round(T / timing.sample_period)
+    T, n = timing.period, n_periods(mission.timing)
+    per = samples_per_period(T, timing.sample_period)
     stride = _stride(mission, settings)
     windows = all_windows(mission, plan)
     obs = obstacle_set(mission)

@@ -22,12 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.assign.legs import periods
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.span import Span
+from missionc.vehicle.clock import n_periods, periods, periods_in
 from missionc.vehicle.firmware import profile_for
 from missionc.vehicle.legtime import axis_time
 
@@ -81,18 +81,6 @@ class DroneWindows:
     @property
     def idle(self) -> bool:
         return not self.legs
-
-
-def index(time: float, period: float) -> int:
-    """Waypoint index of a plan time (plan times are multiples of T)."""
-    k = round(time / period)
-    if abs(k * period - time) > 1e-6 * max(1.0, period):
-        raise ValueError(f"plan time {time} is not a multiple of the period {period}")
-    return k
-
-
-def n_periods(mission: Mission) -> int:
-    return index(mission.timing.horizon, mission.timing.period)
 
 
 LANDING_GRID = 25
@@ -225,7 +213,7 @@ def _sortie_columns(
     T = mission.timing.period
     ws = mission.workspace
     climb = climb_height(mission)
-    k_land = index(s.land, T)
+    k_land = periods_in(s.land, T)
     k_climb = min(k_to + climb_periods(mission, drone), k_first - 1)
     flare = LAND_FLARE + CLIMB_MARGIN
     w = column_half_width(mission)
@@ -300,7 +288,7 @@ def _sortie_columns(
 def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
     """The windows, legs and guess anchors of one drone (idle when the plan has no sortie)."""
     T = mission.timing.period
-    N = n_periods(mission)
+    N = n_periods(mission.timing)
     sorties: tuple[Sortie, ...] = ()
     for dp in plan.drones:
         if dp.drone == drone.name:
@@ -311,11 +299,11 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
     legs: list[Leg] = []
     here = drone.pad
     for i, s in enumerate(sorties):
-        k_here = index(s.takeoff, T)
+        k_here = periods_in(s.takeoff, T)
         spot = landing_spot(mission, drone, s.end_station)
-        k_land = index(s.land, T)
-        k_first = index(s.visits[0].start, T) if s.visits else k_land
-        k_last = index(s.visits[-1].end, T) if s.visits else k_here
+        k_land = periods_in(s.land, T)
+        k_first = periods_in(s.visits[0].start, T) if s.visits else k_land
+        k_last = periods_in(s.visits[-1].end, T) if s.visits else k_here
         cols, k_climb, k_flare = _sortie_columns(
             mission, drone, s, k_here, k_first, k_last, here, spot
         )
@@ -326,7 +314,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             here, k_here = top, k_climb
         for v in s.visits:
             target = mission.target(v.target)
-            ka, kb = index(v.start, T), index(v.end, T)
+            ka, kb = periods_in(v.start, T), periods_in(v.end, T)
             windows.append(BoxWindow("target", v.target, target.box, ka, kb, s.index, target.span))
             legs.append(Leg(here, target.box.center, k_here, ka, s.index))
             here, k_here = target.box.center, kb
@@ -336,7 +324,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             legs.append(Leg(here, flare, k_here, k_flare, s.index))
             here, k_here = flare, k_flare
         legs.append(Leg(here, spot, k_here, k_land, s.index))
-        k_next = index(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
+        k_next = periods_in(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
         station = mission.station(s.end_station)
         windows.append(
             BoxWindow("station", s.end_station, station.box, k_land, k_next, s.index, station.span)
@@ -345,7 +333,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
     home = mission.home_box(drone)
     last = sorties[-1]
     if home != mission.station(last.end_station).box:
-        k_land = index(last.land, T)
+        k_land = periods_in(last.land, T)
         windows.append(BoxWindow("home", drone.home, home, k_land, N, last.index, drone.span))
     late = [w for w in windows if w.kb > N or w.ka < 0] + [g for g in legs if g.kb > N]
     if late:
@@ -362,12 +350,12 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
         )
     parked: list[tuple[int, int, Vec3]] = []
     for i, s in enumerate(sorties):
-        k_next = index(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
-        parked.append((index(s.land, T), k_next, landing_spot(mission, drone, s.end_station)))
+        k_next = periods_in(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
+        parked.append((periods_in(s.land, T), k_next, landing_spot(mission, drone, s.end_station)))
     return DroneWindows(
         drone.name,
         drone.pad,
-        index(sorties[0].takeoff, T),
+        periods_in(sorties[0].takeoff, T),
         tuple(windows),
         tuple(legs),
         parked=tuple(parked),

@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.ir.trajectory import DroneTrajectory
+from missionc.vehicle.clock import samples_per_period
 
 FloatArray = NDArray[np.float64]
 
@@ -51,13 +52,6 @@ def shape_acceleration(s: FloatArray) -> FloatArray:
 def delta(positions: FloatArray, velocities: FloatArray, period: float) -> FloatArray:
     """δ per segment: positions, velocities [N+1, 3] → [N, 3]."""
     return positions[1:] - positions[:-1] - period * velocities[:-1]
-
-
-def samples_per_period(period: float, sample_period: float) -> int:
-    n = round(period / sample_period)
-    if n < 1 or abs(n * sample_period - period) > 1e-9 * max(1.0, period):
-        raise ValueError(f"period {period} is not a multiple of the sample period {sample_period}")
-    return n
 
 
 def sample_arrays(

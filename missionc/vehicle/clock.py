@@ -1,0 +1,69 @@
+"""The mission clock: times in seconds as waypoint indices (every period T) and sample
+indices (every sample period T_s).
+
+Input: times and the mission's `Timing` (or its two periods). Output: integer indices. Every
+rounding of a time to periods or samples is written here once, with its tolerance: plan
+times are exact multiples of T (`periods_in` refuses any other), durations round up to whole
+periods (`periods`), STL intervals cover the samples inside them (`sample_span`), and a
+dense time is its nearest sample (`nearest_index`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from missionc.ir.mission import Timing
+
+FloatArray = NDArray[np.float64]
+
+ROUND_TOLERANCE = 1e-9
+"""Relative float noise forgiven when a time is rounded to whole periods or samples."""
+
+
+def divides(step: float, span: float) -> bool:
+    """Whether `span` is a whole number (at least one) of `step`s, to ROUND_TOLERANCE."""
+    n = round(span / step)
+    return n >= 1 and abs(n * step - span) <= ROUND_TOLERANCE * max(1.0, span)
+
+
+def samples_per_period(period: float, sample_period: float) -> int:
+    """Dense samples per motion period, S = T / T_s (ValueError unless T_s divides T)."""
+    if not divides(sample_period, period):
+        raise ValueError(f"period {period} is not a multiple of the sample period {sample_period}")
+    return round(period / sample_period)
+
+
+def periods_in(time: float, period: float) -> int:
+    """Waypoint index of a plan time (plan times are multiples of T; ValueError otherwise)."""
+    k = round(time / period)
+    if abs(k * period - time) > 1e-6 * max(1.0, period):
+        raise ValueError(f"plan time {time} is not a multiple of the period {period}")
+    return k
+
+
+def n_periods(timing: Timing) -> int:
+    """N: motion periods in the horizon (waypoints 0..N)."""
+    return periods_in(timing.horizon, timing.period)
+
+
+def nearest_index(time: float, step: float) -> int:
+    """Index of the grid point (every `step`) nearest to `time`."""
+    return round(time / step)
+
+
+def periods(seconds: FloatArray | float, period: float) -> NDArray[np.int64]:
+    """Seconds rounded up to whole periods (a hair of tolerance against float noise)."""
+    return np.ceil(np.asarray(seconds, dtype=np.float64) / period - ROUND_TOLERANCE).astype(
+        np.int64
+    )
+
+
+def sample_span(lo: float, hi: float, sample_period: float) -> tuple[int, int]:
+    """Sample indices [ka, kb] inside the time interval [lo, hi] (a hair of tolerance)."""
+    return (
+        math.ceil(lo / sample_period - ROUND_TOLERANCE),
+        math.floor(hi / sample_period + ROUND_TOLERANCE),
+    )
