@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from missionc.assign.legs import DETOUR_MARGIN, LegTable, Obstacles, leg_table, periods
 from missionc.ir.mission import Mission, ObjectiveKind
+from missionc.vehicle.takeoff_landing import climb_periods, climb_top, flare_periods, flare_top
 
 IntArray = NDArray[np.int64]
 FloatArray = NDArray[np.float64]
@@ -43,7 +44,7 @@ class Geometry:
     periods (`t_st[d]` ...), where legs leaving the drone's start station take the longer of
     the leg from the centre and from the drone's pad. A leg leaving a station leaves room for
     the vertical take-off climb and a leg reaching a node for the landing flare, as the
-    trajectory stage flies them (`missionc.trajectory.windows.climb_periods`,
+    trajectory stage flies them (`missionc.vehicle.takeoff_landing.climb_periods`,
     `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`)
     from the column's top to the flare's start, and one period more.
     `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
@@ -140,7 +141,6 @@ def geometry(mission: Mission) -> Geometry:
     start = np.array([index[d.start] for d in mission.drones], dtype=np.int64)
     home = np.array([index[d.home] for d in mission.drones], dtype=np.int64)
     tm = mission.timing
-    from missionc.trajectory.windows import climb_periods, climb_top, flare_periods, flare_top
 
     rise, drop = climb_top(mission), flare_top(mission)
     t_st, t_tt, t_tn, t_sn = [], [], [], []

@@ -27,17 +27,10 @@ from numpy.typing import NDArray
 
 from missionc.ir.mission import Vec3
 from missionc.ir.plan import Sortie
+from missionc.vehicle.autopilot_path import LAND_FLARE, MIN_LEG_SPEED
 from missionc.vehicle.clock import nearest_index
 
 FloatArray = NDArray[np.float64]
-
-MIN_LEG_SPEED = 0.2
-"""m/s: slowest leg speed an autopilot is asked for (ArduPilot ignores slower speeds)."""
-
-
-LAND_FLARE = 1.0
-"""m: waypoints follow the trajectory's descent down to this height above the landing spot;
-NAV_LAND flies the last part at the firmware's landing speed."""
 
 
 class NodeKind(enum.Enum):

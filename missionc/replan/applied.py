@@ -22,8 +22,8 @@ from missionc.ir.trajectory import Trajectory
 from missionc.replan.reassign import Candidate
 from missionc.replan.state import DroneState, ceil_period, position_at
 from missionc.trajectory.guess import obstacle_set
-from missionc.trajectory.windows import landing_spot
 from missionc.vehicle.legtime import axis_time
+from missionc.vehicle.takeoff_landing import landing_spot
 
 LANDED_TOLERANCE = 0.1
 """m: how far outside its station's box a trajectory may be and still count as landed there."""

@@ -39,12 +39,8 @@ from missionc.replan.applied import (
 )
 from missionc.replan.closure import close_station
 from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
-from missionc.trajectory.windows import (
-    autopilot_margin,
-    climb_periods,
-    flare_periods,
-    landing_spot,
-)
+from missionc.vehicle.autopilot_path import autopilot_margin
+from missionc.vehicle.takeoff_landing import climb_periods, flare_periods, landing_spot
 
 LANDING_SITE_HALF = 0.5
 """Half width (m) of the landing site box of a LAND_HERE failure."""

@@ -28,7 +28,7 @@ from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
 from missionc.replan.state import ceil_period, fleet_state, position_at
-from missionc.trajectory.windows import flare_periods, landing_spot
+from missionc.vehicle.takeoff_landing import flare_periods, landing_spot
 
 SLACK_PERIODS = 4
 """Periods added to a redirected landing (the estimate is from rest to rest)."""

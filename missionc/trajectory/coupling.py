@@ -32,12 +32,8 @@ from missionc.trajectory.epigraph import GroupSolution, solve_group
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
 from missionc.trajectory.terms import Nearness, Terms, face_margins, update_terms
-from missionc.trajectory.windows import (
-    DroneWindows,
-    all_windows,
-    autopilot_margin,
-    parked_samples,
-)
+from missionc.trajectory.windows import DroneWindows, all_windows, parked_samples
+from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.primitives import sample_arrays
 from missionc.verify.safety import closest_approach

@@ -6,13 +6,9 @@ the box windows "inside box B for every sample between waypoints ka and kb": eac
 target during its hold, and the end station from each landing until the next take-off (or
 the horizon after the last sortie: the drone stays home).
 
-The autopilot takes off and lands vertically (`missionc.emit.waypoints`), so each sortie also
-gets hard "column" windows (no ρ): from the take-off until `k_climb` the drone stays within
-`column_half_width` of the take-off spot horizontally, and at `k_climb` it has climbed the
-firmware's minimum take-off climb (`profile_for(export.firmware).min_takeoff_climb`); over the
-last `LAND_FLARE` metres before the landing it stays in the column over the landing spot, and
-it lands at that spot. `k_climb` and the flare's start come from the leg-time estimate of the
-vertical move at the lower of the drone's and the firmware's vertical speeds.
+The autopilot takes off and lands vertically, so each sortie also gets hard "column" windows
+(no ρ): the vehicle's take-off and landing columns (`missionc.vehicle.takeoff_landing`), and
+its legs start at the column's top and end at the flare's start.
 """
 
 from __future__ import annotations
@@ -23,13 +19,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.span import Span
-from missionc.vehicle.clock import n_periods, periods, periods_in
-from missionc.vehicle.firmware import profile_for
-from missionc.vehicle.legtime import axis_time
+from missionc.vehicle.clock import n_periods, periods_in
+from missionc.vehicle.takeoff_landing import (
+    SortieColumns,
+    climb_point,
+    flare_point,
+    landing_spot,
+    sortie_columns,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -83,206 +83,12 @@ class DroneWindows:
         return not self.legs
 
 
-LANDING_GRID = 25
-"""Points per side of the grid a landing spot is chosen from."""
-
-
-def landing_spot(mission: Mission, drone: Drone, station: str) -> Vec3:
-    """Where `drone` lands in `station`: its pad at its own start station. Elsewhere, every
-    drone based elsewhere has a spot of its own there, handed out to the drones that end their
-    day there first (a failed drone at its landing site), then in mission order: the point
-    of a grid over the station (mid-height) whose smaller margin is largest, its distance to
-    the station's sides and its distance to the pads and spots already there less the planned
-    separation (Γ + 2·autopilot margin). So two visitors never share a spot, whenever they
-    come. Ties: nearer the centre, then smaller x, then y."""
-    if station == drone.start:
-        return drone.pad
-    box = mission.station(station).box
-    taken = [d.pad[:2] for d in mission.drones if d.start == station]
-    lo, hi = np.asarray(box.lo[:2]), np.asarray(box.hi[:2])
-    u = (np.arange(LANDING_GRID) + 0.5) / LANDING_GRID
-    gx, gy = np.meshgrid(lo[0] + u * (hi[0] - lo[0]), lo[1] + u * (hi[1] - lo[1]), indexing="ij")
-    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    side = np.minimum(pts - lo, hi - pts).min(axis=1)
-    centre = np.linalg.norm(pts - (lo + hi) / 2, axis=1)
-    gamma = mission.safety.separation + 2 * autopilot_margin(mission)
-    z = (box.lo[2] + box.hi[2]) / 2
-    visitors = sorted(
-        (k for k, d in enumerate(mission.drones) if d.start != station),
-        key=lambda k: (mission.drones[k].home != station, k),
-    )
-    for k in visitors:
-        other = mission.drones[k]
-        score = side
-        if taken:
-            near = np.asarray(taken, dtype=np.float64).reshape(-1, 2)
-            clear = np.linalg.norm(pts[:, None, :] - near[None, :, :], axis=2).min(axis=1)
-            score = np.minimum(side, clear - gamma)
-        best = min(
-            range(len(pts)),
-            key=lambda i: (-round(float(score[i]), 9), round(float(centre[i]), 9), *pts[i]),
-        )
-        spot = (float(pts[best][0]), float(pts[best][1]))
-        if other.name == drone.name:
-            return (spot[0], spot[1], float(z))
-        taken.append(spot)
-    raise ValueError(f"drone `{drone.name}` is not in the mission")
-
-
-CLIMB_MARGIN = 0.05
-"""m: the column's climb and flare heights are reached with this much to spare (solver noise)."""
-
-
-MARGIN_TOLERANCE_CAP = 1.0
-"""m: the most of `export.path_tolerance` the NLP's margins make room for. A coarser tolerance
-cannot be absorbed by margins (Γ + 2·tol would not fit the geometry); emission's exact check of
-the autopilot path (MC501) then reports it."""
-
-
-def autopilot_margin(mission: Mission) -> float:
-    """How far the autopilot's straight legs may stray from the trajectory, as the NLP's
-    margins account for it: the path tolerance, at most `MARGIN_TOLERANCE_CAP`."""
-    return min(mission.export.path_tolerance, MARGIN_TOLERANCE_CAP)
-
-
-COLUMN_TOLERANCE_CAP = 0.4
-"""m: tolerances above this give the columns the half-width of this one (0.1 m)."""
-
-
-def column_half_width(mission: Mission) -> float:
-    """Half-width of the take-off and landing columns: a quarter of the path tolerance, so the
-    column's corners (and the landing point, also in it) stay within the tolerance of the spot
-    that the waypoint reduction measures from (at most 0.1 m: a column, not a corridor)."""
-    return min(mission.export.path_tolerance, COLUMN_TOLERANCE_CAP) / 4.0
-
-
-def _vertical_periods(mission: Mission, drone: Drone, height: float, speed: float) -> int:
-    """Whole periods to move `height` vertically at most at `speed` (leg-time estimate)."""
-    v = np.array([1.0, 1.0, min(drone.v_max[2], speed)])
-    a = np.asarray(drone.a_max, dtype=np.float64)
-    secs = axis_time(np.array([0.0, 0.0, height]), v, a)
-    return int(periods(float(secs), mission.timing.period))
-
-
-def climb_periods(mission: Mission, drone: Drone) -> int:
-    """Periods the take-off column lasts (the firmware's climb at its take-off speed)."""
-    prof = profile_for(mission.export.firmware)
-    return _vertical_periods(mission, drone, climb_height(mission), prof.takeoff_speed)
-
-
-def flare_periods(mission: Mission, drone: Drone) -> int:
-    """Periods the landing column lasts (`LAND_FLARE` at the firmware's landing speed)."""
-    prof = profile_for(mission.export.firmware)
-    return _vertical_periods(mission, drone, LAND_FLARE + CLIMB_MARGIN, prof.descent[1])
-
-
-def _column(mission: Mission, spot: Vec3, z_lo: float, z_hi: float) -> Box:
-    w = column_half_width(mission)
-    return Box((spot[0] - w, spot[1] - w, z_lo), (spot[0] + w, spot[1] + w, z_hi))
-
-
-def climb_height(mission: Mission) -> float:
-    """Height above the take-off spot the column leads to (the firmware's minimum climb)."""
-    return profile_for(mission.export.firmware).min_takeoff_climb + CLIMB_MARGIN
-
-
-def climb_top(mission: Mission) -> float:
-    """Height above the take-off spot where the first leg of a sortie starts (the column's
-    top, with a margin; `drone_windows` adds the same terms to the spot's height)."""
-    return climb_height(mission) + CLIMB_MARGIN
-
-
-def flare_top(mission: Mission) -> float:
-    """Height above the landing spot where the last leg of a sortie ends (the flare's start;
-    `drone_windows` adds the same terms to the spot's height)."""
-    return column_half_width(mission) + LAND_FLARE + 3 * CLIMB_MARGIN
-
-
-def _sortie_columns(
-    mission: Mission,
-    drone: Drone,
-    s: Sortie,
-    k_to: int,
-    k_first: int,
-    k_last: int,
-    start: Vec3,
-    spot: Vec3,
-) -> tuple[list[BoxWindow], int, int]:
-    """Hard column windows of one sortie taking off at `start` and landing at `spot`, and the
-    waypoints `k_climb` (climbed) and `k_flare` (start of the vertical landing flare)."""
-    T = mission.timing.period
-    ws = mission.workspace
-    climb = climb_height(mission)
-    k_land = periods_in(s.land, T)
-    k_climb = min(k_to + climb_periods(mission, drone), k_first - 1)
-    flare = LAND_FLARE + CLIMB_MARGIN
-    w = column_half_width(mission)
-    k_flare = max(k_land - flare_periods(mission, drone), k_last + 1)
-    out: list[BoxWindow] = []
-    if k_climb > k_to:
-        top = start[2] + climb
-        out.append(
-            BoxWindow(
-                "column",
-                "take-off",
-                _column(mission, start, ws.lo[2], ws.hi[2]),
-                k_to,
-                k_climb,
-                s.index,
-                drone.span,
-                True,
-            )
-        )
-        out.append(
-            BoxWindow(
-                "column",
-                "take-off climb",
-                _column(mission, start, top, ws.hi[2]),
-                k_climb,
-                k_climb,
-                s.index,
-                drone.span,
-                True,
-            )
-        )
-    if k_flare < k_land:
-        out.append(
-            BoxWindow(
-                "column",
-                "landing flare",
-                _column(mission, spot, spot[2] + w + flare, ws.hi[2]),
-                k_flare,
-                k_flare,
-                s.index,
-                drone.span,
-                True,
-            )
-        )
-        out.append(
-            BoxWindow(
-                "column",
-                "landing",
-                _column(mission, spot, ws.lo[2], ws.hi[2]),
-                k_flare,
-                k_land,
-                s.index,
-                drone.span,
-                True,
-            )
-        )
-        out.append(
-            BoxWindow(
-                "column",
-                "touch-down",
-                _column(mission, spot, ws.lo[2], spot[2] + w),
-                k_land,
-                k_land,
-                s.index,
-                drone.span,
-                True,
-            )
-        )
-    return out, (k_climb if k_climb > k_to else k_to), (k_flare if k_flare < k_land else k_land)
+def _column_windows(drone: Drone, sortie: int, cols: SortieColumns) -> list[BoxWindow]:
+    """The vehicle's columns of one sortie as hard windows of the NLP."""
+    return [
+        BoxWindow("column", c.name, c.box, c.ka, c.kb, sortie, drone.span, True)
+        for c in cols.columns
+    ]
 
 
 def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
@@ -304,12 +110,11 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
         k_land = periods_in(s.land, T)
         k_first = periods_in(s.visits[0].start, T) if s.visits else k_land
         k_last = periods_in(s.visits[-1].end, T) if s.visits else k_here
-        cols, k_climb, k_flare = _sortie_columns(
-            mission, drone, s, k_here, k_first, k_last, here, spot
-        )
-        windows.extend(cols)
+        cols = sortie_columns(mission, drone, here, spot, k_here, k_land, k_first, k_last)
+        k_climb, k_flare = cols.k_climb, cols.k_flare
+        windows.extend(_column_windows(drone, s.index, cols))
         if k_climb > k_here:
-            top = (here[0], here[1], here[2] + climb_height(mission) + CLIMB_MARGIN)
+            top = climb_point(mission, here)
             legs.append(Leg(here, top, k_here, k_climb, s.index))
             here, k_here = top, k_climb
         for v in s.visits:
@@ -319,8 +124,7 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             legs.append(Leg(here, target.box.center, k_here, ka, s.index))
             here, k_here = target.box.center, kb
         if k_flare < k_land:
-            w = column_half_width(mission)
-            flare: Vec3 = (spot[0], spot[1], spot[2] + w + LAND_FLARE + 3 * CLIMB_MARGIN)
+            flare = flare_point(mission, spot)
             legs.append(Leg(here, flare, k_here, k_flare, s.index))
             here, k_here = flare, k_flare
         legs.append(Leg(here, spot, k_here, k_land, s.index))

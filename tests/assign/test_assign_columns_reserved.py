@@ -15,7 +15,7 @@ from missionc.assign import assign
 from missionc.assign.legs import fastest_time, periods
 from missionc.syntax.load import load_mission
 from missionc.trajectory import optimise
-from missionc.trajectory.windows import (
+from missionc.vehicle.takeoff_landing import (
     climb_periods,
     climb_top,
     flare_periods,

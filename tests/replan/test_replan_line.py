@@ -51,7 +51,8 @@ def test_a_drone_failing_above_the_wire_lands_beside_it() -> None:
 
 
 def test_two_visitors_of_a_station_get_spots_apart() -> None:
-    from missionc.trajectory.windows import autopilot_margin, landing_spot
+    from missionc.vehicle.autopilot_path import autopilot_margin
+    from missionc.vehicle.takeoff_landing import landing_spot
 
     m, _, _ = built("fixtures/line_1span.yaml")
     spots = [landing_spot(m, m.drone(d), "rs2") for d in ("d1", "d2")]
@@ -66,7 +67,8 @@ def test_two_visitors_of_a_station_get_spots_apart() -> None:
 
 def test_a_landing_site_keeps_clear_of_every_pad_and_landing_spot() -> None:
     from missionc.replan.apply import LANDING_SITE_HALF, _site
-    from missionc.trajectory.windows import autopilot_margin, landing_spot
+    from missionc.vehicle.autopilot_path import autopilot_margin
+    from missionc.vehicle.takeoff_landing import landing_spot
 
     m, _, _ = built("fixtures/line_1span.yaml")
     site = _site(m, "d3", (216.9, -30.4, 8.0)).box  # beside rs2, where d1 and d2 may land

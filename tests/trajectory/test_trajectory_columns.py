@@ -10,12 +10,11 @@ import numpy as np
 import pytest
 from trajectory_cases import crossing_mission, simple_plan
 
-from missionc.emit.waypoints import LAND_FLARE
 from missionc.ir.mission import Firmware, Mission
 from missionc.ir.plan import Plan
 from missionc.trajectory import optimise
 from missionc.trajectory.terms import face_margins
-from missionc.trajectory.windows import column_half_width
+from missionc.vehicle.autopilot_path import LAND_FLARE, column_half_width
 from missionc.vehicle.firmware import profile_for
 from missionc.vehicle.primitives import sample
 from missionc.verify import verify

@@ -13,8 +13,8 @@ from missionc.assign.legs import detour
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.trajectory.guess import obstacle_set
-from missionc.trajectory.windows import climb_periods, flare_periods, landing_spot
 from missionc.vehicle.legtime import axis_time
+from missionc.vehicle.takeoff_landing import climb_periods, flare_periods, landing_spot
 
 
 def simple_plan(
