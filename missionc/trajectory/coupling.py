@@ -36,7 +36,7 @@ from missionc.trajectory.windows import DroneWindows, all_windows, parked_sample
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.primitives import sample_arrays
-from missionc.verify.safety import closest_approach
+from missionc.vehicle.separation import closest_approach
 
 FloatArray = NDArray[np.float64]
 

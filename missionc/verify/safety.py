@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic
 from missionc.ir.mission import Box, Mission
+from missionc.vehicle.separation import closest_approach
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -57,17 +58,6 @@ def box_depth(p: FloatArray, lo: FloatArray, hi: FloatArray) -> FloatArray:
     """Signed depth inside a box: min over the six faces of (p − lo, hi − p); [M, 3] → [M]."""
     depth: FloatArray = np.minimum(np.min(p - lo[None, :], axis=1), np.min(hi[None, :] - p, axis=1))
     return depth
-
-
-def closest_approach(r0: FloatArray, r1: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Minimum of |r0 + τ(r1 − r0)| over τ in [0, 1] per row ([M, 3]) → (distance, τ)."""
-    dr = r1 - r0
-    den = np.sum(dr * dr, axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        tau = np.where(den > 0.0, -np.sum(r0 * dr, axis=1) / den, 0.0)
-    tau = np.clip(tau, 0.0, 1.0)
-    closest = r0 + tau[:, None] * dr
-    return np.sqrt(np.sum(closest * closest, axis=1)), tau
 
 
 def _lo_hi(box: Box) -> tuple[FloatArray, FloatArray]:

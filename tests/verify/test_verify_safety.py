@@ -7,7 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from verify_cases import tiny_mission
 
-from missionc.verify.safety import check_safety, closest_approach, segment_box_entry
+from missionc.vehicle.separation import closest_approach
+from missionc.verify.safety import check_safety, segment_box_entry
 
 
 def _codes(diags: list) -> list[str]:  # type: ignore[type-arg]
