@@ -30,7 +30,7 @@ from missionc.replan.applied import Applied
 from missionc.replan.apply import apply_event, repool
 from missionc.replan.closure import without_stations
 from missionc.replan.reassign import Reassignment, reassign
-from missionc.trajectory.coupling import TrajectorySettings
+from missionc.trajectory.settings import TrajectorySettings
 
 
 @dataclass(frozen=True, slots=True)

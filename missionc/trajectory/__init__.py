@@ -6,11 +6,7 @@
 
 from __future__ import annotations
 
-from missionc.trajectory.coupling import (
-    StageLog,
-    TrajectorySettings,
-    optimise,
-    optimise_logged,
-)
+from missionc.trajectory.settings import StageLog, TrajectorySettings
+from missionc.trajectory.stage import optimise, optimise_logged
 
 __all__ = ["StageLog", "TrajectorySettings", "optimise", "optimise_logged"]

@@ -1,4 +1,5 @@
-"""The trajectory stage: Plan IR → Trajectory IR, solved drone by drone, then coupled.
+"""The epigraph formulation of the trajectory stage: Plan IR → Trajectory IR, solved drone by
+drone, then coupled.
 
 Sorties are separated by refills and only the separation Γ_dis couples drones, so:
 1. every drone with sorties is solved alone (idle and reserve drones, pinned at their pads,
@@ -18,7 +19,6 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,56 +27,19 @@ from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.span import Span
-from missionc.ir.trajectory import DroneTrajectory, SolverReport, Trajectory
+from missionc.ir.trajectory import Trajectory
 from missionc.trajectory.epigraph import GroupSolution, solve_group
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
-from missionc.trajectory.terms import Nearness, Terms, face_margins, update_terms
+from missionc.trajectory.settings import StageLog, TrajectorySettings, nlp_stride
+from missionc.trajectory.solution import dense_positions, drone_ir
+from missionc.trajectory.terms import Terms, face_margins, update_terms
 from missionc.trajectory.windows import DroneWindows, all_windows, parked_samples
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.clock import n_periods, samples_per_period
-from missionc.vehicle.primitives import sample_arrays
 from missionc.vehicle.separation import closest_approach
 
 FloatArray = NDArray[np.float64]
-
-
-@dataclass(frozen=True, slots=True)
-class TrajectorySettings:
-    """Knobs of the trajectory stage that the mission file does not set."""
-
-    nlp_samples_per_period: int = 4
-    decompose: bool = True
-    hessian: str = "exact"
-    """IPOPT Hessian: "exact" (few iterations, CasADi builds it slowly) or "limited-memory"."""
-    refine_rounds: int = 3
-    conflict_rounds: int = 4
-    max_seconds: float | None = None
-    """IPOPT's CPU-time limit per NLP (None: only the iteration limit of the mission)."""
-    sequential_rounds: int = 2
-    """Conflict rounds that re-solve one drone per pair before joint re-solves take over."""
-    nearness: Nearness = field(default_factory=Nearness)
-
-
-@dataclass(frozen=True, slots=True)
-class StageLog:
-    """What the stage did: one entry per NLP (group, ρ, iterations, seconds)."""
-
-    solutions: tuple[GroupSolution, ...]
-    seconds: float
-
-
-def _dense(mission: Mission, p: FloatArray, v: FloatArray) -> FloatArray:
-    t = mission.timing
-    return sample_arrays(p, v, t.period, t.sample_period)[1]
-
-
-def _stride(mission: Mission, settings: TrajectorySettings) -> int:
-    per = samples_per_period(mission.timing.period, mission.timing.sample_period)
-    want = max(1, min(per, settings.nlp_samples_per_period))
-    while per % want:
-        want += 1
-    return per // want
 
 
 def _neglected_tighter(
@@ -126,9 +89,9 @@ def solve_refined(
     t = mission.timing
     per = samples_per_period(t.period, t.sample_period)
     lay = Layout(group, n_periods(mission.timing), per, t.period)
-    stride = _stride(mission, settings)
+    stride = nlp_stride(mission, settings)
     dense = dict(constant)
-    dense.update({d: _dense(mission, *start[d]) for d in group})
+    dense.update({d: dense_positions(mission, *start[d]) for d in group})
     terms = Terms()
     reference = {d: dense[d] for d in group}
     update_terms(terms, mission, group, dense, stride, settings.nearness)
@@ -150,7 +113,9 @@ def solve_refined(
 
     sol = solve(start)
     for _ in range(settings.refine_rounds):
-        dense.update({d: _dense(mission, sol.positions[d], sol.velocities[d]) for d in group})
+        dense.update(
+            {d: dense_positions(mission, sol.positions[d], sol.velocities[d]) for d in group}
+        )
         if not _neglected_tighter(mission, sol, dense, terms):
             break
         update_terms(terms, mission, group, dense, stride, settings.nearness, reference=reference)
@@ -251,23 +216,18 @@ def _fail(mission: Mission, sol: GroupSolution, why: str) -> Diagnostic:
     )
 
 
-def optimise_logged(
-    mission: Mission, plan: Plan, settings: TrajectorySettings | None = None
+def optimise_epigraph(
+    mission: Mission, plan: Plan, settings: TrajectorySettings
 ) -> tuple[Trajectory, StageLog]:
-    """Plan IR → Trajectory IR (every drone, waypoints every T up to the horizon), with the
-    log of the NLPs solved. Raises MissionError (MC404) when no trajectory reaches ε."""
-    settings = settings or TrajectorySettings()
-    if mission.solver.formulation is Formulation.SMOOTH:
-        from missionc.trajectory.smooth import optimise_smooth
-
-        return optimise_smooth(mission, plan, settings)
+    """Plan IR → Trajectory IR with the epigraph formulation (see the module docstring), with
+    the log of the NLPs solved. Raises MissionError (MC404) when no trajectory reaches ε."""
     t0 = time.perf_counter()
     n = n_periods(mission.timing)
     windows = all_windows(mission, plan)
     obs = obstacle_set(mission)
     guess = {d: drone_guess(mission, w, n, obs) for d, w in sorted(windows.items())}
     free = tuple(d for d in sorted(windows) if not windows[d].idle)
-    idle = {d: _dense(mission, *guess[d]) for d in sorted(windows) if windows[d].idle}
+    idle = {d: dense_positions(mission, *guess[d]) for d in sorted(windows) if windows[d].idle}
     state = dict(guess)
     log: list[GroupSolution] = []
     best: dict[tuple[str, ...], GroupSolution] = {}
@@ -280,7 +240,7 @@ def optimise_logged(
     eps = mission.safety.epsilon
     if settings.decompose:
         for round_ in range(settings.conflict_rounds):
-            dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
+            dense = {d: dense_positions(mission, *state[d]) for d in sorted(state)}
             margin = eps + 2.0 * autopilot_margin(mission)
             bad = [p for p in conflicts(mission, dense, margin) if p[0] in free or p[1] in free]
             if not bad:
@@ -294,7 +254,7 @@ def optimise_logged(
             else:
                 groups_now = [tuple(d for d in g if d in free) for g in _components(bad)]
             for grp_free in groups_now:
-                dense = {d: _dense(mission, *state[d]) for d in sorted(state)}
+                dense = {d: dense_positions(mission, *state[d]) for d in sorted(state)}
                 constant = {d: dense[d] for d in dense if d not in grp_free}
                 sol = solve_refined(mission, windows, grp_free, state, constant, settings)
                 log.append(sol)
@@ -315,32 +275,8 @@ def optimise_logged(
     trajectory = Trajectory(
         mission=mission.name,
         period=mission.timing.period,
-        drones=tuple(_drone_ir(d, *state[d]) for d in sorted(state)),
+        drones=tuple(drone_ir(d, *state[d]) for d in sorted(state)),
         formulation=Formulation.EPIGRAPH.value,
         reports=tuple(s.report for s in log),
     )
     return trajectory, StageLog(tuple(log), time.perf_counter() - t0)
-
-
-def _drone_ir(name: str, p: FloatArray, v: FloatArray) -> DroneTrajectory:
-    def rows(a: FloatArray) -> tuple[tuple[float, float, float], ...]:
-        r = np.round(a, 9) + 0.0  # fixed precision, no negative zero
-        return tuple((float(x), float(y), float(z)) for x, y, z in r)
-
-    return DroneTrajectory(name, rows(p), rows(v))
-
-
-def optimise(
-    mission: Mission, plan: Plan, settings: TrajectorySettings | None = None
-) -> Trajectory:
-    """Plan IR → Trajectory IR. Raises MissionError (MC404) when optimisation fails."""
-    return optimise_logged(mission, plan, settings)[0]
-
-
-__all__ = [
-    "SolverReport",
-    "StageLog",
-    "TrajectorySettings",
-    "optimise",
-    "optimise_logged",
-]

@@ -25,15 +25,11 @@ from numpy.typing import NDArray
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
-from missionc.trajectory.coupling import (
-    TrajectorySettings,
-    _dense,
-    _drone_ir,
-    conflicts,
-    solve_refined,
-)
+from missionc.trajectory.coupling import conflicts, solve_refined
 from missionc.trajectory.epigraph import GroupSolution
 from missionc.trajectory.guess import drone_guess, obstacle_set
+from missionc.trajectory.settings import TrajectorySettings
+from missionc.trajectory.solution import dense_positions, drone_ir
 from missionc.trajectory.windows import DroneWindows, all_windows
 from missionc.vehicle.clock import n_periods
 from missionc.vehicle.primitives import VELOCITY_GAIN
@@ -118,18 +114,18 @@ def _solve(
         state.update(start)
         sols: list[GroupSolution] = []
         for d in group:
-            constant = {o: _dense(mission, *state[o]) for o in sorted(state) if o != d}
+            constant = {o: dense_positions(mission, *state[o]) for o in sorted(state) if o != d}
             sol = solve_refined(mission, clipped, (d,), {d: start[d]}, constant, settings)
             state[d] = (sol.positions[d], sol.velocities[d])
             sols.append(sol)
         worst = min(sols, key=lambda x: (x.report.success, x.rho))  # a failure first
-        dense = {o: _dense(mission, *state[o]) for o in sorted(state)}
+        dense = {o: dense_positions(mission, *state[o]) for o in sorted(state)}
         clash = [p for p in conflicts(mission, dense, eps) if p[0] in pins or p[1] in pins]
         if not clash and worst.report.success and worst.rho >= eps:
             return worst, state
         start = {d: state[d] for d in group}
         state.update({d: base[d] for d in group})
-    constant = {d: _dense(mission, *base[d]) for d in sorted(base) if d not in pins}
+    constant = {d: dense_positions(mission, *base[d]) for d in sorted(base) if d not in pins}
     sol = solve_refined(mission, clipped, group, start, constant, settings)
     state.update({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol, state
@@ -163,7 +159,7 @@ def optimise_with_prefix(
     return Trajectory(
         mission=mission.name,
         period=base.period,
-        drones=tuple(_drone_ir(d, *state[d]) for d in sorted(state)),
+        drones=tuple(drone_ir(d, *state[d]) for d in sorted(state)),
         formulation=base.formulation,
         reports=tuple(base.reports) + tuple(reports),
     )

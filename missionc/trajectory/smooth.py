@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -37,13 +37,12 @@ from missionc.stl.smooth import SmoothOptions, casadi_robustness, smooth_clauses
 from missionc.trajectory.epigraph import RHO_CAP, GroupSolution, build_rows
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
+from missionc.trajectory.settings import StageLog, TrajectorySettings, nlp_stride
+from missionc.trajectory.solution import drone_ir
 from missionc.trajectory.terms import Terms
 from missionc.trajectory.windows import all_windows
 from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.primitives import ENERGY_GAIN, sample_arrays, sampling_matrices
-
-if TYPE_CHECKING:
-    from missionc.trajectory.coupling import StageLog, TrajectorySettings
 
 FloatArray = NDArray[np.float64]
 
@@ -52,13 +51,11 @@ def optimise_smooth(
     mission: Mission, plan: Plan, settings: TrajectorySettings
 ) -> tuple[Trajectory, StageLog]:
     """Plan IR → Trajectory IR with the smooth formulation (see the module docstring)."""
-    from missionc.trajectory.coupling import StageLog, _drone_ir, _stride
-
     t0 = time.perf_counter()
     timing = mission.timing
     T, n = timing.period, n_periods(mission.timing)
     per = samples_per_period(T, timing.sample_period)
-    stride = _stride(mission, settings)
+    stride = nlp_stride(mission, settings)
     windows = all_windows(mission, plan)
     obs = obstacle_set(mission)
     guess = {d: drone_guess(mission, w, n, obs) for d, w in sorted(windows.items())}
@@ -174,7 +171,7 @@ def optimise_smooth(
     trajectory = Trajectory(
         mission.name,
         T,
-        tuple(_drone_ir(d, *state[d]) for d in sorted(state)),
+        tuple(drone_ir(d, *state[d]) for d in sorted(state)),
         Formulation.SMOOTH.value,
         (report,),
     )

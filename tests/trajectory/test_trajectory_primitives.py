@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 
 from missionc.ir.trajectory import DroneTrajectory
-from missionc.trajectory import primitives as pr
+from missionc.vehicle import primitives as pr
 
 RNG = np.random.default_rng(7)
 
