@@ -23,6 +23,7 @@ from missionc import __version__
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.dump import dump_ir
 from missionc.ir.mission import Mission
+from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
 from missionc.output import differences, write_atomically
 from missionc.pipeline import BuildContext, BuildOptions, BuildState, run
@@ -63,19 +64,23 @@ def emit_ir(mission: Mission, kind: str) -> str:
     if kind == "mission":
         return dump_ir(mission).decode("utf-8")
     if kind == "stl":
-        from missionc.stl.format import format_spec, spec_to_json
         from missionc.stl.lower import lower
 
-        spec = lower(mission)
-        from missionc.emit.canonical import canonical_json
-
-        text = format_spec(spec)
-        return (
-            text
-            + ("\n" if not text.endswith("\n") else "")
-            + canonical_json(spec_to_json(spec), indent=2).decode("utf-8")
-        )
+        return spec_text(lower(mission))
     raise ValueError(f"IR `{kind}` needs a build")
+
+
+def spec_text(spec: Spec) -> str:
+    """The STL spec as text (`missionc.stl.format`) followed by its canonical JSON."""
+    from missionc.emit.canonical import canonical_json
+    from missionc.stl.format import format_spec, spec_to_json
+
+    text = format_spec(spec)
+    return (
+        text
+        + ("\n" if not text.endswith("\n") else "")
+        + canonical_json(spec_to_json(spec), indent=2).decode("utf-8")
+    )
 
 
 @dataclass(frozen=True)
@@ -144,7 +149,9 @@ def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
     for kind in kinds:
         if kind == "mission" and state.mission is not None:
             out["ir/mission.json"] = dump_ir(state.mission)
-        elif kind == "stl" and state.mission is not None:
+        elif kind == "stl" and state.spec is not None:
+            out["ir/stl.txt"] = spec_text(state.spec).encode("utf-8")
+        elif kind == "stl" and state.mission is not None:  # stopped before the lower stage
             out["ir/stl.txt"] = emit_ir(state.mission, "stl").encode("utf-8")
         elif kind == "plan" and state.plan is not None:
             from missionc.assign import plan_to_json

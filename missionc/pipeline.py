@@ -107,7 +107,8 @@ def stage_verify(s: BuildState, ctx: BuildContext) -> BuildState:
     from missionc.verify import require_verified
 
     mission, plan = _need(s.mission, "the mission"), _need(s.plan, "the plan")
-    verdict = require_verified(mission, plan, _need(s.trajectory, "the trajectory"))
+    trajectory, spec = _need(s.trajectory, "the trajectory"), _need(s.spec, "the spec")
+    verdict = require_verified(mission, plan, trajectory, spec)
     return dataclasses.replace(s, verdict=verdict)
 
 
@@ -120,6 +121,7 @@ def stage_emit(s: BuildState, ctx: BuildContext) -> BuildState:
         _need(s.trajectory, "the trajectory"),
         _need(s.verdict, "the verdict"),
         tool_version=__version__,
+        spec=_need(s.spec, "the spec"),
     )
     return dataclasses.replace(s, artefacts=files)
 

@@ -23,8 +23,10 @@ from missionc.emit.wpl import write_wpl
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.state import state_files
+from missionc.ir.stl import Spec
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
+from missionc.stl.lower import lower
 from missionc.vehicle.firmware import profile_for
 
 __all__ = ["emit_artefacts"]
@@ -40,14 +42,17 @@ def emit_artefacts(
     resume_at: float | None = None,
     notes: Sequence[tuple[float, str]] = (),
     metadata: Mapping[str, str] | None = None,
+    spec: Spec | None = None,
 ) -> dict[str, bytes]:
     """Every artefact of a build, keyed by its path relative to the output folder. With
-    `resume_at` (a replan's event time), the manifest says for each sortie in flight then
-    when and at which item a new upload of its mission picks it up; `notes` and `metadata` go
-    into the MCAP log (see `write_mcap`).
+        `resume_at` (a replan's event time), the manifest says for each sortie in flight then
+        when and at which item a new upload of its mission picks it up; `notes` and `metadata` go
+        into the MCAP log (see `write_mcap`). `spec` is φ = `lower(mission)` (the pipeline's lowered
+    spec, whose clause margins the log plots; lowered here when absent).
 
-    Pure: the same inputs give the same bytes. Raises `MissionError` (MC501–MC503)."""
+        Pure: the same inputs give the same bytes. Raises `MissionError` (MC501–MC503)."""
     profile = profile_for(mission.export.firmware)
+    spec = spec if spec is not None else lower(mission)
     fleet = sample_fleet(mission, trajectory)
     builds, diags = build_sorties(mission, plan, fleet)
     if diags:
@@ -67,6 +72,7 @@ def emit_artefacts(
         mission,
         plan,
         verdict,
+        spec,
         fleet,
         builds,
         tool_version=tool_version,

@@ -1,7 +1,7 @@
 """Robustness of the clauses over time, for plotting, from the STL core's exact evaluator.
 
-Input: Mission, Plan, the fleet's dense samples and the sample indices to report. Output: per
-clause of the lowered spec whose formula is `always[a, b] body` (workspace, obstacles,
+Input: the lowered spec, Mission, Plan, the fleet's dense samples and the sample indices to
+report. Output: per clause of the spec whose formula is `always[a, b] body` (workspace, obstacles,
 separation, and `always` requirements), the robustness of `body` at each requested sample —
 the clause's instantaneous margin, whose minimum over [a, b] is the clause's robustness —
 keyed by a plot-friendly name (`ws[d1]` → `ws_d1`, `dis[d1,d2]` → `dis_d1_d2`).
@@ -18,8 +18,7 @@ from numpy.typing import NDArray
 from missionc.emit.autopilot import FleetSamples
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
-from missionc.ir.stl import Always
-from missionc.stl.lower import lower
+from missionc.ir.stl import Always, Spec
 from missionc.stl.robustness import Evaluator
 from missionc.stl.signals import signals_from_plan
 
@@ -40,10 +39,10 @@ class ClauseMargin:
 
 
 def clause_margins(
-    mission: Mission, plan: Plan, fleet: FleetSamples, idx: NDArray[np.int64]
+    spec: Spec, mission: Mission, plan: Plan, fleet: FleetSamples, idx: NDArray[np.int64]
 ) -> tuple[ClauseMargin, ...]:
-    """Margins of every `always` clause at the samples `idx` (sorted, unique)."""
-    spec = lower(mission)
+    """Margins of every `always` clause of `spec` (φ, the lowered specification) at the
+    samples `idx` (sorted, unique)."""
     positions = {d: s.pos for d, s in fleet.drones.items()}
     velocities = {d: s.vel for d, s in fleet.drones.items()}
     ev = Evaluator(signals_from_plan(mission, plan, fleet.times, positions, velocities))

@@ -38,6 +38,7 @@ from missionc.emit.margins import clause_margins
 from missionc.emit.scene import FRAME, scene, stamp
 from missionc.ir.mission import Box, Mission
 from missionc.ir.plan import Plan
+from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
 from missionc.resources import SCHEMA_DIR
 from missionc.stl.signals import payload_signal
@@ -147,6 +148,7 @@ def _messages(
     mission: Mission,
     plan: Plan,
     verdict: Verdict,
+    spec: Spec,
     fleet: FleetSamples,
     builds: Mapping[tuple[str, int], SortieBuild],
 ) -> list[tuple[int, str, bytes]]:
@@ -216,7 +218,7 @@ def _messages(
             }
             msgs.append((tn, f"/drones/{d}/state", canonical_json(state)))
 
-    margins = clause_margins(mission, plan, fleet, coarse.astype(np.int64))
+    margins = clause_margins(spec, mission, plan, fleet, coarse.astype(np.int64))
     kinds = sorted({m.kind for m in margins})
     for j, k in enumerate(coarse.tolist()):
         tn = ns(float(t[k]))
@@ -317,6 +319,7 @@ def write_mcap(
     mission: Mission,
     plan: Plan,
     verdict: Verdict,
+    spec: Spec,
     fleet: FleetSamples,
     builds: Mapping[tuple[str, int], SortieBuild],
     *,
@@ -327,7 +330,7 @@ def write_mcap(
     """The bytes of `trajectory.mcap`. `notes` (time, text) are logged on `/events` as
     warnings (a replan's event and what it changed); `metadata` becomes a `missionc.replan`
     metadata record."""
-    msgs = _messages(mission, plan, verdict, fleet, builds)
+    msgs = _messages(mission, plan, verdict, spec, fleet, builds)
     src = os.path.basename(mission.source_file)
     msgs.extend(_log(t, LOG_WARNING, text, "replan", 0, src) for t, text in notes)
     msgs.sort()

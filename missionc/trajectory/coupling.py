@@ -28,6 +28,8 @@ from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.span import Span
 from missionc.ir.trajectory import Trajectory
+from missionc.stl.lower import lower_scheduled
+from missionc.trajectory.clauses import NlpClauses, nlp_clauses
 from missionc.trajectory.epigraph import GroupSolution, solve_group
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
@@ -43,19 +45,22 @@ FloatArray = NDArray[np.float64]
 
 
 def _neglected_tighter(
-    mission: Mission, sol: GroupSolution, dense: Mapping[str, FloatArray], terms: Terms
+    mission: Mission,
+    clauses: NlpClauses,
+    sol: GroupSolution,
+    dense: Mapping[str, FloatArray],
+    terms: Terms,
 ) -> bool:
     """True when a margin not in the NLP is below the solution's ρ (needs another round)."""
     tol = autopilot_margin(mission)
     rho = sol.rho - 1e-6
-    ws = mission.workspace
-    gamma = mission.safety.separation + 2.0 * tol
     for d in sol.drones:
         p = dense[d]
+        ws = clauses.workspace[d]
         inner = np.minimum(p - np.asarray(ws.lo), np.asarray(ws.hi) - p).min(axis=1) - tol
         if inner.min() < rho:
             return True
-        for q, obs in enumerate(mission.obstacles):
+        for q, obs in enumerate(clauses.obstacles.get(d, ())):
             clear = face_margins(p, obs.box).max(axis=1) - tol
             faces = terms.obstacles.get(d, {}).get(q)
             missing = clear < rho
@@ -64,8 +69,10 @@ def _neglected_tighter(
             if missing.any():
                 return True
         for other in dense:
-            if other == d:
+            radius = clauses.radius(d, other)
+            if other == d or radius is None:
                 continue
+            gamma = radius + 2.0 * tol
             key = (d, other) if (d, other) in terms.pairs else (other, d)
             mask = terms.pairs.get(key)
             dist = np.linalg.norm(p - dense[other], axis=1) - gamma
@@ -80,6 +87,7 @@ def _neglected_tighter(
 def solve_refined(
     mission: Mission,
     windows: Mapping[str, DroneWindows],
+    clauses: NlpClauses,
     group: tuple[str, ...],
     start: Mapping[str, tuple[FloatArray, FloatArray]],
     constant: Mapping[str, FloatArray],
@@ -94,7 +102,7 @@ def solve_refined(
     dense.update({d: dense_positions(mission, *start[d]) for d in group})
     terms = Terms()
     reference = {d: dense[d] for d in group}
-    update_terms(terms, mission, group, dense, stride, settings.nearness)
+    update_terms(terms, clauses, group, dense, stride, settings.nearness)
     name = "nlp_" + "_".join(group)
 
     def solve(cur: Mapping[str, tuple[FloatArray, FloatArray]]) -> GroupSolution:
@@ -102,6 +110,7 @@ def solve_refined(
             mission,
             lay,
             windows,
+            clauses,
             cur,
             constant,
             terms,
@@ -116,22 +125,26 @@ def solve_refined(
         dense.update(
             {d: dense_positions(mission, sol.positions[d], sol.velocities[d]) for d in group}
         )
-        if not _neglected_tighter(mission, sol, dense, terms):
+        if not _neglected_tighter(mission, clauses, sol, dense, terms):
             break
-        update_terms(terms, mission, group, dense, stride, settings.nearness, reference=reference)
+        update_terms(terms, clauses, group, dense, stride, settings.nearness, reference=reference)
         sol = solve({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol
 
 
 def conflicts(
-    mission: Mission, dense: Mapping[str, FloatArray], margin: float
+    clauses: NlpClauses, dense: Mapping[str, FloatArray], margin: float
 ) -> list[tuple[str, str]]:
-    """Pairs of drones whose closest approach (linear between samples) is below Γ + margin."""
+    """Pairs of drones whose closest approach (linear between samples) is below their
+    separation (dis[a,b]) + margin."""
     names = sorted(dense)
     out = []
-    limit = mission.safety.separation + margin
     for i, a in enumerate(names):
         for b in names[i + 1 :]:
+            radius = clauses.radius(a, b)
+            if radius is None:
+                continue
+            limit = radius + margin
             r = dense[a] - dense[b]
             dist, _ = closest_approach(r[:-1], r[1:])
             if dist.min() < limit:
@@ -142,6 +155,7 @@ def conflicts(
 def _mover(
     mission: Mission,
     windows: Mapping[str, DroneWindows],
+    clauses: NlpClauses,
     dense: Mapping[str, FloatArray],
     a: str,
     b: str,
@@ -156,7 +170,8 @@ def _mover(
     n = n_periods(mission.timing)
     r = dense[a] - dense[b]
     dist, _ = closest_approach(r[:-1], r[1:])
-    close = dist < mission.safety.separation + margin
+    radius = clauses.radius(a, b)
+    close = dist < (0.0 if radius is None else radius) + margin
 
     def parked(d: str) -> NDArray[np.bool_]:
         still, _pos = parked_samples(windows[d], n, per)
@@ -223,7 +238,8 @@ def optimise_epigraph(
     the log of the NLPs solved. Raises MissionError (MC404) when no trajectory reaches ε."""
     t0 = time.perf_counter()
     n = n_periods(mission.timing)
-    windows = all_windows(mission, plan)
+    clauses = nlp_clauses(lower_scheduled(mission, plan), mission.timing)
+    windows = all_windows(mission, plan, clauses)
     obs = obstacle_set(mission)
     guess = {d: drone_guess(mission, w, n, obs) for d, w in sorted(windows.items())}
     free = tuple(d for d in sorted(windows) if not windows[d].idle)
@@ -233,7 +249,7 @@ def optimise_epigraph(
     best: dict[tuple[str, ...], GroupSolution] = {}
     groups = [(d,) for d in free] if settings.decompose else ([free] if free else [])
     for grp in groups:
-        sol = solve_refined(mission, windows, grp, state, idle, settings)
+        sol = solve_refined(mission, windows, clauses, grp, state, idle, settings)
         log.append(sol)
         best[grp] = sol
         state.update({d: (sol.positions[d], sol.velocities[d]) for d in grp})
@@ -242,21 +258,24 @@ def optimise_epigraph(
         for round_ in range(settings.conflict_rounds):
             dense = {d: dense_positions(mission, *state[d]) for d in sorted(state)}
             margin = eps + 2.0 * autopilot_margin(mission)
-            bad = [p for p in conflicts(mission, dense, margin) if p[0] in free or p[1] in free]
+            bad = [p for p in conflicts(clauses, dense, margin) if p[0] in free or p[1] in free]
             if not bad:
                 break
             if round_ < settings.sequential_rounds:
                 # re-solve one drone of each pair (the later name) against the others held
                 # constant: single-drone NLPs, much cheaper than a joint one
                 groups_now: list[tuple[str, ...]] = sorted(
-                    {(_mover(mission, windows, dense, a, b, margin, free),) for a, b in bad}
+                    {
+                        (_mover(mission, windows, clauses, dense, a, b, margin, free),)
+                        for a, b in bad
+                    }
                 )
             else:
                 groups_now = [tuple(d for d in g if d in free) for g in _components(bad)]
             for grp_free in groups_now:
                 dense = {d: dense_positions(mission, *state[d]) for d in sorted(state)}
                 constant = {d: dense[d] for d in dense if d not in grp_free}
-                sol = solve_refined(mission, windows, grp_free, state, constant, settings)
+                sol = solve_refined(mission, windows, clauses, grp_free, state, constant, settings)
                 log.append(sol)
                 for key in [k for k in best if set(k) & set(grp_free)]:
                     del best[key]

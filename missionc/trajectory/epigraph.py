@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.trajectory import SolverReport
+from missionc.trajectory.clauses import NlpClauses
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.requirements import add_requirement_rows
 from missionc.trajectory.terms import Terms, face_margins
@@ -122,6 +123,7 @@ def build_rows(
     mission: Mission,
     lay: Layout,
     windows: Mapping[str, DroneWindows],
+    clauses: NlpClauses,
     terms: Terms,
     nlp_stride: int,
 ) -> Rows:
@@ -164,7 +166,9 @@ def build_rows(
                 _hard_box_rows(rows, lay, g, win, pinned_to, still, name)
                 continue
             idx = np.arange(win.ka * per, win.kb * per + 1, nlp_stride)
-            if _inside_by(win.box.lo, win.box.hi, mission.workspace.lo, mission.workspace.hi, tol):
+            if _inside_by(
+                win.box.lo, win.box.hi, clauses.workspace[name].lo, clauses.workspace[name].hi, tol
+            ):
                 covered[idx // nlp_stride] = True
             if idx.size and idx[0] <= pinned_to:
                 rows.rho_ub = min(rows.rho_ub, _const_box(pad, lo, hi))
@@ -179,7 +183,7 @@ def build_rows(
         ws_mask = terms.workspace.get(name)
         if ws_mask is not None and ws_mask.any():
             idx_all = np.arange(0, n * per + 1, nlp_stride)
-            ws = mission.workspace
+            ws = clauses.workspace[name]
             ws_lo, ws_hi = np.asarray(ws.lo) + tol, np.asarray(ws.hi) - tol
             rows.rho_ub = min(rows.rho_ub, _const_box(pad, ws_lo, ws_hi))
             keep = ws_mask.any(axis=1) & ~covered & (idx_all > pinned_to)
@@ -202,7 +206,7 @@ def build_rows(
                 ws_mask[keep],
             )
         for q, faces in sorted(terms.obstacles.get(name, {}).items()):
-            obs = mission.obstacles[q]
+            obs = clauses.obstacles[name][q]
             idx = np.flatnonzero(faces >= 0)
             if idx.size and idx[0] <= pinned_to:
                 out = np.concatenate([np.asarray(obs.box.lo) - pad, pad - np.asarray(obs.box.hi)])
@@ -225,8 +229,8 @@ def build_rows(
             hi = np.asarray(obs.box.hi)[axis] + tol
             lb = np.where(side == 0, -INF, hi)
             ub = np.where(side == 0, lo, INF)
-            rows.add(cols, vals, lb, ub, f"clearance of `{name}` from obstacle `{obs.name}`")
-    add_requirement_rows(mission, lay, rows, nlp_stride)
+            rows.add(cols, vals, lb, ub, f"clearance of `{name}` from obstacle `{obs.region}`")
+    add_requirement_rows(clauses.requirements, mission, lay, rows, nlp_stride)
     return rows
 
 
@@ -239,6 +243,7 @@ def solve_group(
     mission: Mission,
     lay: Layout,
     windows: Mapping[str, DroneWindows],
+    clauses: NlpClauses,
     start: Mapping[str, tuple[FloatArray, FloatArray]],
     constant: Mapping[str, FloatArray],
     terms: Terms,
@@ -252,8 +257,8 @@ def solve_group(
 
     t0 = time.perf_counter()
     T, n = lay.period, lay.n
-    gamma = mission.safety.separation + 2.0 * autopilot_margin(mission)
-    rows = build_rows(mission, lay, windows, terms, nlp_stride)
+    tol = autopilot_margin(mission)  # room for the autopilot's straight legs
+    rows = build_rows(mission, lay, windows, clauses, terms, nlp_stride)
     a_lin, lbl, ubl, lab = _sparse(rows, lay.nx)
     x = ca.SX.sym("x", lay.nx)
     sep_parts: list[Any] = []
@@ -264,6 +269,9 @@ def solve_group(
     parked = {d: parked_samples(windows[d], n, lay.per) for d in lay.drones}
     sep_ub = INF
     for (a, b), mask in sorted(terms.pairs.items()):
+        radius = clauses.radius(a, b)
+        assert radius is not None, "a pair term without a separation clause"
+        gamma = radius + 2.0 * tol
         idx = np.flatnonzero(mask)
         # both drones still (a parked, b parked or held constant): a constant distance
         pa, pa_pos = parked[a]

@@ -25,6 +25,8 @@ from numpy.typing import NDArray
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
+from missionc.stl.lower import lower_scheduled
+from missionc.trajectory.clauses import nlp_clauses
 from missionc.trajectory.coupling import conflicts, solve_refined
 from missionc.trajectory.epigraph import GroupSolution
 from missionc.trajectory.guess import drone_guess, obstacle_set
@@ -96,7 +98,8 @@ def _solve(
     pins: Mapping[str, int],
     settings: TrajectorySettings,
 ) -> tuple[GroupSolution | None, dict[str, tuple[FloatArray, FloatArray]]]:
-    windows = all_windows(mission, plan)
+    clauses = nlp_clauses(lower_scheduled(mission, plan), mission.timing)
+    windows = all_windows(mission, plan, clauses)
     group = tuple(sorted(pins))
     clipped = dict(windows)
     start: dict[str, tuple[FloatArray, FloatArray]] = {}
@@ -115,18 +118,18 @@ def _solve(
         sols: list[GroupSolution] = []
         for d in group:
             constant = {o: dense_positions(mission, *state[o]) for o in sorted(state) if o != d}
-            sol = solve_refined(mission, clipped, (d,), {d: start[d]}, constant, settings)
+            sol = solve_refined(mission, clipped, clauses, (d,), {d: start[d]}, constant, settings)
             state[d] = (sol.positions[d], sol.velocities[d])
             sols.append(sol)
         worst = min(sols, key=lambda x: (x.report.success, x.rho))  # a failure first
         dense = {o: dense_positions(mission, *state[o]) for o in sorted(state)}
-        clash = [p for p in conflicts(mission, dense, eps) if p[0] in pins or p[1] in pins]
+        clash = [p for p in conflicts(clauses, dense, eps) if p[0] in pins or p[1] in pins]
         if not clash and worst.report.success and worst.rho >= eps:
             return worst, state
         start = {d: state[d] for d in group}
         state.update({d: base[d] for d in group})
     constant = {d: dense_positions(mission, *base[d]) for d in sorted(base) if d not in pins}
-    sol = solve_refined(mission, clipped, group, start, constant, settings)
+    sol = solve_refined(mission, clipped, clauses, group, start, constant, settings)
     state.update({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol, state
 

@@ -1,6 +1,6 @@
 """User requirements the epigraph NLP can carry as linear rows.
 
-Input: the mission's requirement clauses (STL IR from `lower`), the NLP layout. Output: rows
+Input: the requirement clauses of the lowered specification (STL IR), the NLP layout. Output: rows
 ρ ≤ margin at the NLP samples of the interval for every requirement of the form
 `always[a, b] (c₁ ∧ c₂ ∧ …)` whose conjuncts are affine comparisons of x, y, z and constants,
 or `in(d, box)`; each conjunct on the NLP's drones only is carried. The margin of an affine
@@ -18,8 +18,7 @@ from numpy.typing import NDArray
 
 from missionc.ir.formula import ArithOp, CmpOp, SignalKind
 from missionc.ir.mission import Mission
-from missionc.ir.stl import Always, And, Bin, Clause, ClauseKind, Compare, InBox, Num, SExpr, Sig
-from missionc.stl.lower import lower_formula
+from missionc.ir.stl import Always, And, Bin, Clause, Compare, InBox, Num, SExpr, Sig
 from missionc.trajectory.layout import Layout, Rows
 from missionc.vehicle.clock import sample_span
 
@@ -87,21 +86,16 @@ def _margins(f: object) -> list[Affine] | None:
     return None
 
 
-def requirement_clauses(mission: Mission) -> list[Clause]:
-    return [
-        Clause(f"req[{r.name}]", lower_formula(mission, r.formula), ClauseKind.REQ, span=r.span)
-        for r in mission.requirements
-    ]
-
-
-def add_requirement_rows(mission: Mission, lay: Layout, rows: Rows, nlp_stride: int) -> list[str]:
-    """Add the rows of every supported requirement that involves only the NLP's drones;
-    returns the names of the requirements carried."""
+def add_requirement_rows(
+    requirements: tuple[Clause, ...], mission: Mission, lay: Layout, rows: Rows, nlp_stride: int
+) -> list[str]:
+    """Add the rows of every supported requirement clause (of the lowered specification)
+    that involves only the NLP's drones; returns the names of the requirements carried."""
     carried = []
     per, T = lay.per, lay.period
     h = T / (per // nlp_stride)
     col = {d: g for g, d in enumerate(lay.drones)}
-    for clause in requirement_clauses(mission):
+    for clause in requirements:
         f = clause.formula
         if not isinstance(f, Always):
             continue

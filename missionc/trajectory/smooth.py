@@ -34,6 +34,7 @@ from missionc.ir.trajectory import SolverReport, Trajectory
 from missionc.stl.lower import lower_scheduled
 from missionc.stl.signals import finish_time, payload_signal
 from missionc.stl.smooth import SmoothOptions, casadi_robustness, smooth_clauses
+from missionc.trajectory.clauses import nlp_clauses
 from missionc.trajectory.epigraph import RHO_CAP, GroupSolution, build_rows
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
@@ -56,13 +57,15 @@ def optimise_smooth(
     T, n = timing.period, n_periods(mission.timing)
     per = samples_per_period(T, timing.sample_period)
     stride = nlp_stride(mission, settings)
-    windows = all_windows(mission, plan)
+    full_spec = lower_scheduled(mission, plan)
+    clauses = nlp_clauses(full_spec, timing)
+    windows = all_windows(mission, plan, clauses)
     obs = obstacle_set(mission)
     guess = {d: drone_guess(mission, w, n, obs) for d, w in sorted(windows.items())}
     free = tuple(d for d in sorted(windows) if not windows[d].idle)
     lay = Layout(free, n, per, T)
     bare = {d: dataclasses.replace(w, windows=()) for d, w in windows.items()}
-    rows = build_rows(mission, lay, bare, Terms(), stride)
+    rows = build_rows(mission, lay, bare, clauses, Terms(), stride)
     r, c, v, lbl, ubl, _ = rows.triplets()
     a_lin = ca.DM.triplet(r.tolist(), c.tolist(), v.tolist(), rows.count, lay.nx)
     x = ca.SX.sym("x", lay.nx)
@@ -92,7 +95,6 @@ def optimise_smooth(
         if d not in free:
             dense = sample_arrays(*guess[d], T, timing.sample_period)[1]
             positions[d] = ca.SX(ca.DM(dense[::stride]))
-    full_spec = lower_scheduled(mission, plan)
     spec = dataclasses.replace(
         full_spec,
         clauses=tuple(

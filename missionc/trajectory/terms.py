@@ -1,6 +1,7 @@
 """Which margin terms a trajectory NLP carries.
 
-Input: the current dense positions of the drones (the guess, later a solution). Output:
+Input: the current dense positions of the drones (the guess, later a solution) and the
+clauses the NLP carries (workspace, obstacles and separation of each drone). Output:
 `Terms`, the workspace faces, obstacle faces and pairs of drones worth constraining, as
 boolean masks over samples. Only terms that can matter are kept: a workspace face the drone
 comes within `near_workspace` of, an obstacle it comes within `near_obstacle` of (with the
@@ -16,7 +17,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.ir.mission import Box, Mission
+from missionc.ir.mission import Box
+from missionc.trajectory.clauses import NlpClauses
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -101,7 +103,7 @@ class Terms:
 
 def update_terms(
     terms: Terms,
-    mission: Mission,
+    clauses: NlpClauses,
     free: tuple[str, ...],
     dense: Mapping[str, FloatArray],
     nlp_stride: int,
@@ -113,10 +115,9 @@ def update_terms(
     were added. Faces already chosen are kept; new obstacle faces fall back on the faces of
     the drone's `reference` positions [K, 3] (its initial guess) where `choose_faces` says."""
     added = 0
-    ws = mission.workspace
-    lo, hi = np.asarray(ws.lo), np.asarray(ws.hi)
-    gamma = mission.safety.separation
     for name in free:
+        ws = clauses.workspace[name]
+        lo, hi = np.asarray(ws.lo), np.asarray(ws.hi)
         p = dense[name]
         pn = p[::nlp_stride]
         inner = np.concatenate([pn - lo[None, :], hi[None, :] - pn], axis=1)[:, [0, 3, 1, 4, 2, 5]]
@@ -130,7 +131,7 @@ def update_terms(
         terms.workspace[name] = new
         per_obs = terms.obstacles.setdefault(name, {})
         ref = None if reference is None else reference.get(name)
-        for q, obs in enumerate(mission.obstacles):
+        for q, obs in enumerate(clauses.obstacles.get(name, ())):
             close = box_distance(p, obs.box) < near.near_obstacle * threshold_scale
             faces = per_obs.get(q)
             if faces is None:
@@ -146,6 +147,9 @@ def update_terms(
     for name in free:
         for other in names:
             if other == name or (other in free and other < name):
+                continue
+            gamma = clauses.radius(name, other)
+            if gamma is None:
                 continue
             key = (name, other)
             d = np.linalg.norm(dense[name] - dense[other], axis=1)

@@ -1,18 +1,19 @@
 """What the schedule requires of each drone, in waypoint indices.
 
-Input: Mission IR and Plan IR. Output: per drone a `DroneWindows`: the waypoints pinned at
-the pad (before the first take-off, or the whole mission for an idle or reserve drone) and
-the box windows "inside box B for every sample between waypoints ka and kb": each visit's
-target during its hold, and the end station from each landing until the next take-off (or
-the horizon after the last sortie: the drone stays home).
-
-The autopilot takes off and lands vertically, so each sortie also gets hard "column" windows
-(no ρ): the vehicle's take-off and landing columns (`missionc.vehicle.takeoff_landing`), and
-its legs start at the column's top and end at the flare's start.
+Input: Mission IR, Plan IR and the scheduled specification's clauses (`NlpClauses`). Output:
+per drone a `DroneWindows`: the waypoints pinned at the pad (before the first take-off, or
+the whole mission for an idle or reserve drone), the waypoints parked on the ground (from
+each landing to the next take-off), the plan's legs (the initial guess follows them) and the
+box windows "inside box B for every sample between waypoints ka and kb": the holds of the
+clauses (tr: each visit's target during its hold; rs: the station during each refill; hm:
+home after the last landing) and the vehicle's hard "column" windows (no ρ): the take-off
+and landing columns the autopilot flies vertically (`missionc.vehicle.takeoff_landing`), the
+legs starting at the column's top and ending at the flare's start.
 """
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,7 +22,8 @@ from numpy.typing import NDArray
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.mission import Box, Drone, Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
-from missionc.ir.span import Span
+from missionc.ir.stl import ClauseKind
+from missionc.trajectory.clauses import Hold, NlpClauses
 from missionc.vehicle.clock import n_periods, periods_in
 from missionc.vehicle.takeoff_landing import (
     SortieColumns,
@@ -32,6 +34,8 @@ from missionc.vehicle.takeoff_landing import (
 )
 
 FloatArray = NDArray[np.float64]
+Parked = tuple[int, int, Vec3]
+"""Waypoints [ka, kb] fixed at a point with zero velocity."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -46,7 +50,6 @@ class BoxWindow:
     ka: int
     kb: int
     sortie: int
-    span: Span | None = None
     hard: bool = False
 
 
@@ -74,7 +77,7 @@ class DroneWindows:
     """Optional pinned prefix (positions, velocities of waypoints 0..pinned_until): when set,
     those waypoints are fixed to it instead of the pad (a replan keeps the past; `pad` is
     then the prefix's last position)."""
-    parked: tuple[tuple[int, int, Vec3], ...] = ()
+    parked: tuple[Parked, ...] = ()
     """Waypoint ranges [ka, kb] fixed at a point with zero velocity: on the ground at the
     landing spot from each landing to the next take-off (or the horizon after the last)."""
 
@@ -83,16 +86,55 @@ class DroneWindows:
         return not self.legs
 
 
-def _column_windows(drone: Drone, sortie: int, cols: SortieColumns) -> list[BoxWindow]:
+def _column_windows(sortie: int, cols: SortieColumns) -> list[BoxWindow]:
     """The vehicle's columns of one sortie as hard windows of the NLP."""
-    return [
-        BoxWindow("column", c.name, c.box, c.ka, c.kb, sortie, drone.span, True)
-        for c in cols.columns
-    ]
+    return [BoxWindow("column", c.name, c.box, c.ka, c.kb, sortie, hard=True) for c in cols.columns]
 
 
-def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
-    """The windows, legs and guess anchors of one drone (idle when the plan has no sortie)."""
+HOLD_KINDS = {ClauseKind.TR: "target", ClauseKind.RS: "station", ClauseKind.HM: "home"}
+"""The window kind of each clause kind that holds a drone in a box."""
+
+
+def _sortie_holds(
+    holds: tuple[Hold, ...], starts: list[int], sorties: tuple[Sortie, ...]
+) -> list[list[BoxWindow]]:
+    """The holds of one drone as soft windows, grouped by the sortie they fall in (the one
+    that took off last at the hold's start), in time order."""
+    groups: list[list[BoxWindow]] = [[] for _ in sorties]
+    for h in sorted(holds, key=lambda h: h.ka):
+        i = max(bisect.bisect_right(starts, h.ka) - 1, 0)
+        kind = HOLD_KINDS.get(h.kind, h.kind.value)
+        groups[i].append(BoxWindow(kind, h.region, h.box, h.ka, h.kb, sorties[i].index))
+    return groups
+
+
+def _late(mission: Mission, drone: Drone) -> MissionError:
+    return MissionError(
+        [
+            Diagnostic(
+                "MC404",
+                f"the plan of `{drone.name}` runs past the horizon of {mission.timing.horizon:g} s",
+                drone.span,
+                hint="the plan and the mission must have the same horizon",
+            )
+        ]
+    )
+
+
+def _parked(mission: Mission, drone: Drone, sorties: tuple[Sortie, ...]) -> list[Parked]:
+    """On the ground at the landing spot from each landing to the next take-off (or the
+    horizon after the last sortie)."""
+    T, N = mission.timing.period, n_periods(mission.timing)
+    out: list[Parked] = []
+    for i, s in enumerate(sorties):
+        k_next = periods_in(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
+        out.append((periods_in(s.land, T), k_next, landing_spot(mission, drone, s.end_station)))
+    return out
+
+
+def drone_windows(mission: Mission, plan: Plan, clauses: NlpClauses, drone: Drone) -> DroneWindows:
+    """The windows, legs and guess anchors of one drone (idle when the plan has no sortie):
+    the vehicle's columns and the clauses' holds of each sortie, the plan's legs."""
     T = mission.timing.period
     N = n_periods(mission.timing)
     sorties: tuple[Sortie, ...] = ()
@@ -101,68 +143,44 @@ def drone_windows(mission: Mission, plan: Plan, drone: Drone) -> DroneWindows:
             sorties = dp.sorties
     if not sorties:
         return DroneWindows(drone.name, drone.pad, N, (), ())
+    starts = [periods_in(s.takeoff, T) for s in sorties]
+    holds = _sortie_holds(clauses.holds.get(drone.name, ()), starts, sorties)
     windows: list[BoxWindow] = []
     legs: list[Leg] = []
     here = drone.pad
-    for i, s in enumerate(sorties):
-        k_here = periods_in(s.takeoff, T)
+    for s, k_here, sortie_holds in zip(sorties, starts, holds, strict=True):
         spot = landing_spot(mission, drone, s.end_station)
         k_land = periods_in(s.land, T)
         k_first = periods_in(s.visits[0].start, T) if s.visits else k_land
         k_last = periods_in(s.visits[-1].end, T) if s.visits else k_here
         cols = sortie_columns(mission, drone, here, spot, k_here, k_land, k_first, k_last)
         k_climb, k_flare = cols.k_climb, cols.k_flare
-        windows.extend(_column_windows(drone, s.index, cols))
+        windows.extend(_column_windows(s.index, cols))
+        windows.extend(sortie_holds)
         if k_climb > k_here:
             top = climb_point(mission, here)
             legs.append(Leg(here, top, k_here, k_climb, s.index))
             here, k_here = top, k_climb
         for v in s.visits:
-            target = mission.target(v.target)
+            centre = mission.target(v.target).box.center
             ka, kb = periods_in(v.start, T), periods_in(v.end, T)
-            windows.append(BoxWindow("target", v.target, target.box, ka, kb, s.index, target.span))
-            legs.append(Leg(here, target.box.center, k_here, ka, s.index))
-            here, k_here = target.box.center, kb
+            legs.append(Leg(here, centre, k_here, ka, s.index))
+            here, k_here = centre, kb
         if k_flare < k_land:
             flare = flare_point(mission, spot)
             legs.append(Leg(here, flare, k_here, k_flare, s.index))
             here, k_here = flare, k_flare
         legs.append(Leg(here, spot, k_here, k_land, s.index))
-        k_next = periods_in(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
-        station = mission.station(s.end_station)
-        windows.append(
-            BoxWindow("station", s.end_station, station.box, k_land, k_next, s.index, station.span)
-        )
         here = spot
-    home = mission.home_box(drone)
-    last = sorties[-1]
-    if home != mission.station(last.end_station).box:
-        k_land = periods_in(last.land, T)
-        windows.append(BoxWindow("home", drone.home, home, k_land, N, last.index, drone.span))
-    late = [w for w in windows if w.kb > N or w.ka < 0] + [g for g in legs if g.kb > N]
-    if late:
-        raise MissionError(
-            [
-                Diagnostic(
-                    "MC404",
-                    f"the plan of `{drone.name}` runs past the horizon of "
-                    f"{mission.timing.horizon:g} s",
-                    drone.span,
-                    hint="the plan and the mission must have the same horizon",
-                )
-            ]
-        )
-    parked: list[tuple[int, int, Vec3]] = []
-    for i, s in enumerate(sorties):
-        k_next = periods_in(sorties[i + 1].takeoff, T) if i + 1 < len(sorties) else N
-        parked.append((periods_in(s.land, T), k_next, landing_spot(mission, drone, s.end_station)))
+    if any(w.kb > N or w.ka < 0 for w in windows) or any(g.kb > N for g in legs):
+        raise _late(mission, drone)
     return DroneWindows(
         drone.name,
         drone.pad,
-        periods_in(sorties[0].takeoff, T),
+        starts[0],
         tuple(windows),
         tuple(legs),
-        parked=tuple(parked),
+        parked=tuple(_parked(mission, drone, sorties)),
     )
 
 
@@ -186,6 +204,6 @@ def parked_samples(w: DroneWindows, n: int, per: int) -> tuple[NDArray[np.bool_]
     return mask, pos
 
 
-def all_windows(mission: Mission, plan: Plan) -> dict[str, DroneWindows]:
+def all_windows(mission: Mission, plan: Plan, clauses: NlpClauses) -> dict[str, DroneWindows]:
     """Windows of every drone of the mission (reserves and unassigned drones are idle)."""
-    return {d.name: drone_windows(mission, plan, d) for d in mission.drones}
+    return {d.name: drone_windows(mission, plan, clauses, d) for d in mission.drones}

@@ -1,8 +1,9 @@
 """The verifier: Mission + Plan + Trajectory → Verdict.
 
 1. Samples every drone's primitives at T_s (`missionc.vehicle.primitives.sample`).
-2. Exact robustness of φ = `lower(mission)` (not the schedule-specialised spec, so the verdict
-   does not depend on how the schedule was fixed) on those samples with the plan's payload,
+2. Exact robustness of φ = `lower(mission)` (the pipeline's lowered spec; not the
+   schedule-specialised one, so the verdict does not depend on how the schedule was fixed)
+   on those samples with the plan's payload,
    per clause with its worst time and drone (`missionc.stl.robustness.evaluate`).
 3. Safety between samples (`check_safety`): obstacle slab test, closest approach of pairs.
 4. Velocity and acceleration limits on the continuous profile (`check_limits`).
@@ -73,15 +74,18 @@ def _clause_diagnostics(mission: Mission, spec: Spec, result: SpecResult) -> lis
     return out
 
 
-def check(mission: Mission, plan: Plan, trajectory: Trajectory) -> Verdict:
-    """The verdict with every finding in `Verdict.diagnostics` (see the module docstring)."""
+def check(
+    mission: Mission, plan: Plan, trajectory: Trajectory, spec: Spec | None = None
+) -> Verdict:
+    """The verdict with every finding in `Verdict.diagnostics` (see the module docstring);
+    `spec` is φ = `lower(mission)` (the pipeline's lowered spec; lowered here when absent)."""
     if trajectory.period != mission.timing.period:
         raise ValueError("the trajectory's period differs from the mission's")
     missing = {d.name for d in mission.drones} - {d.drone for d in trajectory.drones}
     if missing:
         raise ValueError(f"the trajectory has no waypoints for {sorted(missing)}")
     signals = trajectory_signals(mission, plan, trajectory)
-    spec = lower(mission)
+    spec = spec if spec is not None else lower(mission)
     result = evaluate(spec, signals)
     diags = _clause_diagnostics(mission, spec, result)
     diags += check_safety(mission, signals.times, signals.positions)
@@ -99,15 +103,19 @@ def check(mission: Mission, plan: Plan, trajectory: Trajectory) -> Verdict:
     )
 
 
-def verify(mission: Mission, plan: Plan, trajectory: Trajectory) -> Verdict:
-    """Mission + Plan + Trajectory → Verdict (satisfied, robustness, per-clause results,
-    limit checks, diagnostics)."""
-    return check(mission, plan, trajectory)
+def verify(
+    mission: Mission, plan: Plan, trajectory: Trajectory, spec: Spec | None = None
+) -> Verdict:
+    """Mission + Plan + Trajectory (+ φ) → Verdict (satisfied, robustness, per-clause
+    results, limit checks, diagnostics)."""
+    return check(mission, plan, trajectory, spec)
 
 
-def require_verified(mission: Mission, plan: Plan, trajectory: Trajectory) -> Verdict:
+def require_verified(
+    mission: Mission, plan: Plan, trajectory: Trajectory, spec: Spec | None = None
+) -> Verdict:
     """The verdict when satisfied; otherwise raises MissionError with its MC4xx diagnostics."""
-    verdict = check(mission, plan, trajectory)
+    verdict = check(mission, plan, trajectory, spec)
     if not verdict.satisfied:
         raise MissionError(
             verdict.diagnostics

@@ -144,7 +144,7 @@ def test_robustness_topic_matches_the_stl_core(artefacts: dict[str, bytes]) -> N
     m, p, t, _v = S.build()
     fleet = sample_fleet(m, t)
     full = np.arange(len(fleet.times), dtype=np.int64)
-    margins = {c.name: c for c in clause_margins(m, p, fleet, full)}
+    margins = {c.name: c for c in clause_margins(lower(m), m, p, fleet, full)}
     assert {"ws[d1]", "obs[d2]", "dis[d1,d2]"} <= set(margins)
     pos = {d: s.pos for d, s in fleet.drones.items()}
     vel = {d: s.vel for d, s in fleet.drones.items()}
