@@ -15,8 +15,8 @@ from pathlib import Path
 from bench.straight_line import straight_line_yaml
 from missionc.assign.solve import solve
 from missionc.assign.trips import geometry
+from missionc.check.mission_file import load_mission_text
 from missionc.ir.mission import Mission
-from missionc.syntax.load import load_mission_text
 
 RESULTS = Path(__file__).resolve().parent / "results"
 SPANS = (1, 2, 4, 10)

@@ -19,13 +19,13 @@ from pathlib import Path
 
 import numpy as np
 
+from missionc.check.mission_file import load_mission
 from missionc.emit import emit_artefacts
 from missionc.emit.autopilot import build_sorties, check_flown, flown_positions, sample_fleet
 from missionc.ir.mission import Mission
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
 from missionc.ir.verdict import ClauseResult, Verdict
-from missionc.syntax.load import load_mission
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"

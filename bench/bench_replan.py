@@ -21,11 +21,11 @@ from typing import Any
 
 from missionc import api
 from missionc.assign import assign
+from missionc.check.mission_file import load_mission_text
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.replan import ContingencyMode, contingencies, parse_event, replan
-from missionc.syntax.load import load_mission_text
 from missionc.trajectory import optimise
 from missionc.verify import require_verified
 

@@ -29,7 +29,7 @@ from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.stl.lower import lower, lower_scheduled
 from missionc.stl.robustness import evaluate
 from missionc.stl.signals import Signals, signals_from_plan
-from missionc.stl.smooth import casadi_robustness, smooth_robustness
+from missionc.stl.smooth_robustness import casadi_robustness, smooth_robustness
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

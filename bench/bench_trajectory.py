@@ -24,10 +24,10 @@ import numpy as np
 
 from bench.straight_line import straight_line_yaml
 from missionc.assign import assign
+from missionc.check.mission_file import load_mission, load_mission_text
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
-from missionc.syntax.load import load_mission, load_mission_text
 from missionc.trajectory import TrajectorySettings, optimise_logged
 from missionc.vehicle.primitives import energy
 from missionc.verify import verify

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import click
 
 from missionc import __version__
+from missionc.check.mission_file import load_mission
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.dump import dump_ir
 from missionc.ir.mission import Mission
@@ -28,7 +29,6 @@ from missionc.ir.verdict import Verdict
 from missionc.output import differences, write_atomically
 from missionc.pipeline import BuildContext, BuildOptions, BuildState, run
 from missionc.summary import summarise
-from missionc.syntax.load import load_mission
 
 if TYPE_CHECKING:
     from missionc.replan.contingency import ContingencyMode

@@ -67,7 +67,7 @@ def _need(value: Any, what: str) -> Any:
 
 
 def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.syntax.load import load_mission
+    from missionc.check.mission_file import load_mission
 
     mission = load_mission(s.source)
     o = ctx.options

@@ -1,7 +1,7 @@
 """Typed AST of the STL expression language used for extra requirements.
 
-Produced by `missionc.syntax.formula.parse_formula`; names (drones, regions) are plain strings
-resolved by the checker. Time bounds are seconds, already evaluated (`T` is the horizon).
+Produced by `missionc.syntax.formula_parser.parse_formula`; names (drones, regions) are plain
+strings resolved by the checker. Time bounds are seconds, already evaluated (`T` is the horizon).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Mission IR: the resolved, checked mission. Output of `missionc.check`, input of every
+"""Mission IR: the resolved, checked mission. Output of `missionc.check.resolve`, input of every
 later stage. All quantities are SI (m, s, m/s, m/s²) in the local east-north-up frame whose
 origin is `Mission.origin`.
 """

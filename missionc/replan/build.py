@@ -102,7 +102,7 @@ def _read_state(
 
 def read_build(build_dir: str | Path) -> BuildInputs:
     """The mission, plan and trajectory of the build in `build_dir` (see the module doc)."""
-    from missionc.syntax.load import load_mission
+    from missionc.check.mission_file import load_mission
 
     folder = Path(build_dir)
     try:

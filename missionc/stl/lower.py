@@ -39,7 +39,7 @@ from missionc.ir.stl import (
     Until,
 )
 from missionc.ir.stl import Compare as SCompare
-from missionc.syntax.formula import const_value
+from missionc.syntax.formula_parser import const_value
 
 _FLIP = {CmpOp.LT: CmpOp.GT, CmpOp.LE: CmpOp.GE, CmpOp.GT: CmpOp.LT, CmpOp.GE: CmpOp.LE}
 

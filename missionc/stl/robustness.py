@@ -45,7 +45,7 @@ from missionc.ir.stl import (
 from missionc.ir.verdict import ClauseResult
 from missionc.stl.predicates import Sampler, drone_of
 from missionc.stl.signals import Signals
-from missionc.stl.windows import sliding_max, sliding_min, until_unbounded
+from missionc.stl.sliding import sliding_max, sliding_min, until_unbounded
 from missionc.vehicle.clock import sample_span
 
 FloatArray = NDArray[np.float64]

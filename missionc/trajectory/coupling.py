@@ -29,6 +29,7 @@ from missionc.ir.plan import Plan
 from missionc.ir.span import Span
 from missionc.ir.trajectory import Trajectory
 from missionc.stl.lower import lower_scheduled
+from missionc.trajectory.box_windows import DroneWindows, all_windows, parked_samples
 from missionc.trajectory.clauses import NlpClauses, nlp_clauses
 from missionc.trajectory.epigraph import GroupSolution, solve_group
 from missionc.trajectory.guess import drone_guess, obstacle_set
@@ -36,7 +37,6 @@ from missionc.trajectory.layout import Layout
 from missionc.trajectory.settings import StageLog, TrajectorySettings, nlp_stride
 from missionc.trajectory.solution import dense_positions, drone_ir
 from missionc.trajectory.terms import Terms, face_margins, update_terms
-from missionc.trajectory.windows import DroneWindows, all_windows, parked_samples
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.separation import closest_approach

@@ -30,11 +30,11 @@ from numpy.typing import NDArray
 
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.trajectory import SolverReport
+from missionc.trajectory.box_windows import BoxWindow, DroneWindows, fixed_waypoints, parked_samples
 from missionc.trajectory.clauses import NlpClauses
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.requirements import add_requirement_rows
 from missionc.trajectory.terms import Terms, face_margins
-from missionc.trajectory.windows import BoxWindow, DroneWindows, fixed_waypoints, parked_samples
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.primitives import ENERGY_GAIN, VELOCITY_GAIN
 

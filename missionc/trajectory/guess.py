@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from missionc.assign.legs import Obstacles, detour
 from missionc.ir.mission import Drone, Mission
-from missionc.trajectory.windows import DroneWindows
+from missionc.trajectory.box_windows import DroneWindows
 from missionc.vehicle.legtime import axis_time
 from missionc.vehicle.primitives import VELOCITY_GAIN
 

@@ -26,13 +26,13 @@ from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
 from missionc.stl.lower import lower_scheduled
+from missionc.trajectory.box_windows import DroneWindows, all_windows
 from missionc.trajectory.clauses import nlp_clauses
 from missionc.trajectory.coupling import conflicts, solve_refined
 from missionc.trajectory.epigraph import GroupSolution
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.settings import TrajectorySettings
 from missionc.trajectory.solution import dense_positions, drone_ir
-from missionc.trajectory.windows import DroneWindows, all_windows
 from missionc.vehicle.clock import n_periods
 from missionc.vehicle.primitives import VELOCITY_GAIN
 

@@ -21,7 +21,7 @@ def optimise_logged(
     log of the NLPs solved. Raises MissionError (MC404) when no trajectory reaches ε."""
     settings = settings or TrajectorySettings()
     if mission.solver.formulation is Formulation.SMOOTH:
-        from missionc.trajectory.smooth import optimise_smooth
+        from missionc.trajectory.smooth_nlp import optimise_smooth
 
         return optimise_smooth(mission, plan, settings)
     from missionc.trajectory.coupling import optimise_epigraph

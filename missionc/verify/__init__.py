@@ -7,8 +7,8 @@ any sampled paths (linear between samples).
 
 from __future__ import annotations
 
-from missionc.verify.check import require_verified, trajectory_signals, verify
 from missionc.verify.limits import check_limits
 from missionc.verify.safety import check_safety
+from missionc.verify.verifier import require_verified, trajectory_signals, verify
 
 __all__ = ["check_limits", "check_safety", "require_verified", "trajectory_signals", "verify"]

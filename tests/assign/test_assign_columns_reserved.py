@@ -13,7 +13,7 @@ import numpy as np
 
 from missionc.assign import assign
 from missionc.assign.legs import fastest_time, periods
-from missionc.syntax.load import load_mission
+from missionc.check.mission_file import load_mission
 from missionc.trajectory import optimise
 from missionc.vehicle.takeoff_landing import (
     climb_periods,

@@ -10,10 +10,10 @@ import pytest
 from assign_check import check_plan
 
 from missionc.assign import assign, milp_lp, plan_to_json
+from missionc.check.mission_file import load_mission
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import Box, DroneRole, Objective, ObjectiveKind
 from missionc.ir.plan import SolveStatus
-from missionc.syntax.load import load_mission
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 

@@ -14,7 +14,7 @@ import numpy as np
 from missionc.assign import assign
 from missionc.assign.legs import fastest_time, periods
 from missionc.assign.trips import geometry
-from missionc.syntax.load import load_mission
+from missionc.check.mission_file import load_mission
 from missionc.trajectory import optimise
 from missionc.verify import require_verified
 

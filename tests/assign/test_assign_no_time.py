@@ -15,8 +15,8 @@ from missionc.assign.columns import Layout, with_ferries
 from missionc.assign.master import build_mip, solve_master, solve_mip
 from missionc.assign.solve import layout
 from missionc.assign.trips import TripPool, geometry, trip_pool
+from missionc.check.mission_file import load_mission
 from missionc.ir.mission import Mission
-from missionc.syntax.load import load_mission
 
 DATA = Path(__file__).resolve().parent / "data" / "short_climb.yaml"
 

@@ -17,13 +17,13 @@ import pytest
 from mcap.reader import make_reader
 from pymavlink import mavwp
 
+from missionc.check.mission_file import load_mission
 from missionc.emit import emit_artefacts
 from missionc.emit.autopilot import build_sorties, sample_fleet
 from missionc.ir.mission import Mission
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
 from missionc.ir.verdict import ClauseResult, Verdict
-from missionc.syntax.load import load_mission
 
 ROOT = Path(__file__).resolve().parents[2]
 Key = tuple[float, tuple[float, float, float]]

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
+from missionc.check.mission_file import load_mission_text
 from missionc.diagnostics import MissionError
-from missionc.syntax.load import load_mission_text
 
 BASE = """\
 mission: small

@@ -10,8 +10,8 @@ import jsonschema
 import pytest
 import yaml
 
+from missionc.check.mission_file import load_mission
 from missionc.diagnostics import MissionError
-from missionc.syntax.load import load_mission
 from missionc.syntax.schema import load_schema
 
 ROOT = Path(__file__).resolve().parents[2]

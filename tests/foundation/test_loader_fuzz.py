@@ -7,9 +7,9 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from missionc.check.mission_file import load_mission_text
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import Mission
-from missionc.syntax.load import load_mission_text
 
 ROOT = Path(__file__).resolve().parents[2]
 MOCKUP = (ROOT / "fixtures" / "paper_mockup.yaml").read_text(encoding="utf-8")

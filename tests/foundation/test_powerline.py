@@ -6,9 +6,9 @@ import math
 
 import pytest
 
+from missionc.check.mission_file import load_mission
+from missionc.check.powerline import LineSpec, WireSpec, generate, targets_per_span
 from missionc.ir.mission import Tower
-from missionc.powerline import LineSpec, WireSpec, generate, targets_per_span
-from missionc.syntax.load import load_mission
 
 
 @pytest.mark.parametrize(

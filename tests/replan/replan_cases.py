@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from functools import cache
 
+from missionc.check.mission_file import load_mission
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
-from missionc.syntax.load import load_mission
 
 FIXTURE = "fixtures/paper_mockup.yaml"
 

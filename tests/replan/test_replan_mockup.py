@@ -223,7 +223,7 @@ def test_a_late_failure_that_cannot_land_within_the_horizon_is_mc601() -> None:
     from pathlib import Path
 
     from missionc.assign import assign
-    from missionc.syntax.load import load_mission_text
+    from missionc.check.mission_file import load_mission_text
     from missionc.trajectory import optimise
 
     text = Path("fixtures/paper_mockup.yaml").read_text().replace("horizon: 2 min", "horizon: 107")

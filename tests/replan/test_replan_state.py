@@ -67,7 +67,7 @@ def test_round_trip_is_exact_on_the_mockup() -> None:
 
 def test_round_trip_is_exact_on_line_1span() -> None:
     from missionc.assign import assign
-    from missionc.syntax.load import load_mission
+    from missionc.check.mission_file import load_mission
     from missionc.trajectory import optimise
 
     m = load_mission(ROOT / "fixtures" / "line_1span.yaml")

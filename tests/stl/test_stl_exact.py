@@ -10,7 +10,7 @@ import pytest
 from stl_brute import random_formula, random_signals, rho
 
 from missionc.stl.robustness import Evaluator
-from missionc.stl.windows import sliding_max, sliding_min, until_unbounded
+from missionc.stl.sliding import sliding_max, sliding_min, until_unbounded
 
 
 def _close(a: float, b: float) -> bool:

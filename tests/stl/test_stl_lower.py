@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import stl_cases as sc
 
+from missionc.check.mission_file import load_mission
 from missionc.ir import stl
 from missionc.ir.formula import CmpOp
 from missionc.ir.plan import DronePlan
@@ -18,8 +19,7 @@ from missionc.stl.format import dump_spec_json, format_formula, format_spec, spe
 from missionc.stl.lower import lower, lower_formula, lower_scheduled
 from missionc.stl.robustness import Evaluator, evaluate, evaluate_clause
 from missionc.stl.signals import signals_from_plan
-from missionc.syntax.formula import parse_formula
-from missionc.syntax.load import load_mission
+from missionc.syntax.formula_parser import parse_formula
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 

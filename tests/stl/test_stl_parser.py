@@ -9,7 +9,7 @@ import pytest
 from missionc.diagnostics import MissionError
 from missionc.ir import formula as fa
 from missionc.ir.span import Span
-from missionc.syntax.formula import check_formula, children, parse_formula, unparse
+from missionc.syntax.formula_parser import check_formula, children, parse_formula, unparse
 
 LINE, COL = 7, 15  # where the formula text starts in the (pretend) mission file
 

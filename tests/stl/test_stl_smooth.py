@@ -14,7 +14,7 @@ from missionc.ir.stl import Clause, ClauseKind, Spec
 from missionc.stl.lower import lower, lower_scheduled
 from missionc.stl.robustness import evaluate
 from missionc.stl.signals import Signals
-from missionc.stl.smooth import (
+from missionc.stl.smooth_robustness import (
     BIG,
     CasadiBackend,
     MaxKind,

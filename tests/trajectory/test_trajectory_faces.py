@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from missionc.assign import assign
+from missionc.check.mission_file import load_mission
 from missionc.ir.mission import Box
-from missionc.syntax.load import load_mission
 from missionc.trajectory import optimise
 from missionc.trajectory.terms import choose_faces, face_margins
 from missionc.verify import require_verified

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from missionc.assign import assign
+from missionc.check.mission_file import load_mission
 from missionc.stl.lower import lower
 from missionc.stl.robustness import evaluate
-from missionc.syntax.load import load_mission
 from missionc.trajectory import optimise
 from missionc.verify import require_verified, trajectory_signals, verify
 

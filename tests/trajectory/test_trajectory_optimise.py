@@ -106,7 +106,7 @@ def test_smooth_formulation_verifies() -> None:
 def test_binding_requirement_is_carried() -> None:
     from missionc.ir.mission import Requirement
     from missionc.ir.span import NO_SPAN
-    from missionc.syntax.formula import parse_formula
+    from missionc.syntax.formula_parser import parse_formula
 
     m, plan = _plan()
     text = "always[0, T] (z(d1) <= 3.15)"  # the target box of d1 reaches 3.3

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from missionc.assign import assign
-from missionc.syntax.load import load_mission_text
+from missionc.check.mission_file import load_mission_text
 from missionc.trajectory import optimise
 from missionc.verify import require_verified
 

@@ -33,7 +33,8 @@ from missionc.ir.plan import Plan
 from missionc.ir.trajectory import SolverReport, Trajectory
 from missionc.stl.lower import lower_scheduled
 from missionc.stl.signals import finish_time, payload_signal
-from missionc.stl.smooth import SmoothOptions, casadi_robustness, smooth_clauses
+from missionc.stl.smooth_robustness import SmoothOptions, casadi_robustness, smooth_clauses
+from missionc.trajectory.box_windows import all_windows
 from missionc.trajectory.clauses import nlp_clauses
 from missionc.trajectory.epigraph import RHO_CAP, GroupSolution, build_rows
 from missionc.trajectory.guess import drone_guess, obstacle_set
@@ -41,7 +42,6 @@ from missionc.trajectory.layout import Layout
 from missionc.trajectory.settings import StageLog, TrajectorySettings, nlp_stride
 from missionc.trajectory.solution import drone_ir
 from missionc.trajectory.terms import Terms
-from missionc.trajectory.windows import all_windows
 from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.primitives import ENERGY_GAIN, sample_arrays, sampling_matrices
 
@@ -207,7 +207,7 @@ def _worst_clauses(
 ) -> tuple[str, ...]:
     """The three clauses with the lowest smooth robustness at the solution."""
     from missionc.stl.signals import Signals
-    from missionc.stl.smooth import CasadiBackend, SmoothData
+    from missionc.stl.smooth_robustness import CasadiBackend, SmoothData
 
     disc = Signals(times, {}, {}, payload, finish)
     vals = smooth_clauses(spec, SmoothData(positions, {}, disc), CasadiBackend(), opts)

@@ -9,11 +9,11 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-from missionc.check import resolve
+from missionc.check.resolve import resolve
 from missionc.diagnostics import DiagnosticSink, MissionError
 from missionc.ir.mission import Mission
 from missionc.ir.span import Span
-from missionc.syntax import formula
+from missionc.syntax import formula_parser
 from missionc.syntax.schema import validate
 from missionc.syntax.yaml_source import load_yaml
 
@@ -65,7 +65,7 @@ def load_mission_text(text: str, file: str, sha256: str | None = None) -> Missio
     problems = validate(data, smap)
     if problems:
         raise MissionError(problems)
-    return resolve(data, smap, sha256, formula.parse_formula, formula.check_formula)
+    return resolve(data, smap, sha256, formula_parser.parse_formula, formula_parser.check_formula)
 
 
 def load_mission(path: str | Path) -> Mission:

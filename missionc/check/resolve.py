@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from missionc import powerline
+from missionc.check import powerline
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.formula import Formula
 from missionc.ir.mission import (
