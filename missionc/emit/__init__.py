@@ -3,7 +3,7 @@
 `emit_artefacts` returns {relative path: bytes}: per drone and sortie a QGroundControl
 `.plan` and a `QGC WPL 110` `.waypoints` file, per drone `trajectory.csv`, the fleet's
 `trajectory.mcap`, the exact plan and trajectory for replanning (`state/plan.json`,
-`state/trajectory.json`, see `missionc.ir.state`) and `manifest.json` (which records the
+`state/trajectory.json`, see `missionc.statefiles.write`) and `manifest.json` (which records the
 sha256 of all the others). It raises `MissionError` with MC501 (the autopilot
 path breaks a safety clause), MC502 (an item the firmware rejects) or MC503 (the waypoint
 tolerance cannot be met) before anything is returned.
@@ -22,10 +22,10 @@ from missionc.emit.trajectory_csv import write_trajectory_csv
 from missionc.emit.wpl import write_wpl
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
-from missionc.ir.state import state_files
 from missionc.ir.stl import Spec
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
+from missionc.statefiles.write import state_files
 from missionc.stl.lower import lower
 from missionc.vehicle.firmware import profile_for
 

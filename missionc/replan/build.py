@@ -37,13 +37,13 @@ from pathlib import Path
 from typing import Any
 
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.ir.load import plan_from_data, trajectory_from_data
 from missionc.ir.mission import Event, EventKind, FailureMode, Mission
 from missionc.ir.plan import Plan
-from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.artefacts import replan_artefacts
 from missionc.replan.core import ReplanResult, replan, replanned_mission
+from missionc.statefiles.read import plan_from_data, trajectory_from_data
+from missionc.statefiles.write import STATE_PLAN, STATE_TRAJECTORY
 
 CHAIN_FOLDERS = ("replan", "contingencies")
 """The folders of a build that hold its replanned builds (one per event)."""

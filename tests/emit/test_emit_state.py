@@ -11,8 +11,13 @@ import emit_scenario as S
 import jsonschema
 
 from missionc.emit import emit_artefacts
-from missionc.ir.load import PLAN_SCHEMA, TRAJECTORY_SCHEMA, plan_from_data, trajectory_from_data
-from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
+from missionc.statefiles.read import (
+    PLAN_SCHEMA,
+    TRAJECTORY_SCHEMA,
+    plan_from_data,
+    trajectory_from_data,
+)
+from missionc.statefiles.write import STATE_PLAN, STATE_TRAJECTORY
 
 ROOT = Path(__file__).resolve().parents[2]
 

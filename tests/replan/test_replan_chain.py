@@ -21,10 +21,10 @@ import pytest
 from missionc import api
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import Event, EventKind, FailureMode
-from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY, exact_json
 from missionc.replan import parse_event, replan
 from missionc.replan.artefacts import event_json
 from missionc.replan.build import BuildInputs, event_from_json, read_build
+from missionc.statefiles.write import STATE_PLAN, STATE_TRAJECTORY, exact_json
 
 ROOT = Path(__file__).resolve().parents[2]
 MOCKUP = ROOT / "fixtures" / "paper_mockup.yaml"

@@ -17,10 +17,13 @@ from replan_cases import built
 
 from missionc import __version__, api
 from missionc.diagnostics import MissionError
-from missionc.ir.load import plan_from_data, trajectory_from_data
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
-from missionc.ir.state import (
+from missionc.ir.trajectory import SolverReport, Trajectory
+from missionc.replan import parse_event, replan_files, replan_folder
+from missionc.replan.build import load_build, read_build
+from missionc.statefiles.read import plan_from_data, trajectory_from_data
+from missionc.statefiles.write import (
     STATE_PLAN,
     STATE_TRAJECTORY,
     exact_json,
@@ -29,9 +32,6 @@ from missionc.ir.state import (
     trajectory_data,
     trajectory_state,
 )
-from missionc.ir.trajectory import SolverReport, Trajectory
-from missionc.replan import parse_event, replan_files, replan_folder
-from missionc.replan.build import load_build, read_build
 
 ROOT = Path(__file__).resolve().parents[2]
 

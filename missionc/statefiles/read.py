@@ -1,4 +1,5 @@
-"""Reading the Plan IR and the Trajectory IR back from the JSON that `missionc.ir.state` writes.
+"""Reading the Plan IR and the Trajectory IR back from the JSON `missionc.statefiles.write`
+writes.
 
 Input: parsed JSON data (and, to check it belongs there, the Mission). Output: the frozen
 Plan or Trajectory, equal (`==`) to the one that was written. Data of the wrong shape (see
@@ -21,6 +22,7 @@ from missionc.ir.mission import Mission, ObjectiveKind, Vec3
 from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.ir.trajectory import DroneTrajectory, SolverReport, Trajectory
 from missionc.resources import SCHEMA_DIR
+from missionc.vehicle.clock import nearest_index
 
 PLAN_SCHEMA = "plan-state.schema.json"
 TRAJECTORY_SCHEMA = "trajectory-state.schema.json"
@@ -155,7 +157,7 @@ def _check_trajectory(trajectory: Trajectory, mission: Mission) -> None:
     timing = mission.timing
     if trajectory.period != timing.period:
         raise _Bad(f"its period is {trajectory.period} s, the mission's {timing.period} s")
-    waypoints = round(timing.horizon / timing.period) + 1
+    waypoints = nearest_index(timing.horizon, timing.period) + 1
     drones = {d.name for d in mission.drones}
     seen: set[str] = set()
     for d in trajectory.drones:
@@ -173,8 +175,9 @@ def _check_trajectory(trajectory: Trajectory, mission: Mission) -> None:
 
 
 def plan_from_data(data: object, mission: Mission | None = None, *, where: str = "plan") -> Plan:
-    """The Plan written as `missionc.ir.state.plan_data(plan)`; with `mission`, also checked to
-    be a plan of that mission. `where` names the data in the MC606 message (e.g. its file)."""
+    """The Plan written as `missionc.statefiles.write.plan_data(plan)`; with `mission`, also
+    checked to be a plan of that mission. `where` names the data in the MC606 message (e.g.
+    its file)."""
     try:
         _check_shape(data, PLAN_SCHEMA)
         assert isinstance(data, dict)

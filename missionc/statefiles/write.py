@@ -2,7 +2,7 @@
 
 Input: a Plan and a Trajectory. Output: the bytes of `state/plan.json` and
 `state/trajectory.json` (valid against `schemas/plan-state.schema.json` and
-`schemas/trajectory-state.schema.json`), which `missionc.ir.load` reads back so that
+`schemas/trajectory-state.schema.json`), which `missionc.statefiles.read` reads back so that
 `plan_from_data(json.loads(plan_state(p))) == p` holds exactly.
 
 Unlike `--emit-ir` (canonical JSON rounded to 6 decimals, for people and diffs), every float
@@ -38,7 +38,7 @@ def special(x: float) -> float | str:
 
 
 def plan_data(plan: Plan) -> Json:
-    """The plan as JSON-ready data (the inverse of `missionc.ir.load.plan_from_data`)."""
+    """The plan as JSON-ready data (the inverse of `missionc.statefiles.read.plan_from_data`)."""
     return {
         "schema_version": STATE_SCHEMA_VERSION,
         "mission": plan.mission,
