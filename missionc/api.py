@@ -72,7 +72,7 @@ def emit_ir(mission: Mission, kind: str) -> str:
 
 def spec_text(spec: Spec) -> str:
     """The STL spec as text (`missionc.stl.format`) followed by its canonical JSON."""
-    from missionc.emit.canonical import canonical_json
+    from missionc.canonical import canonical_json
     from missionc.stl.format import format_spec, spec_to_json
 
     text = format_spec(spec)
@@ -155,7 +155,7 @@ def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
             out["ir/stl.txt"] = emit_ir(state.mission, "stl").encode("utf-8")
         elif kind == "plan" and state.plan is not None:
             from missionc.assign import plan_to_json
-            from missionc.emit.canonical import canonical_json
+            from missionc.canonical import canonical_json
 
             out["ir/plan.json"] = canonical_json(plan_to_json(state.plan), indent=2)
         elif kind == "trajectory" and state.trajectory is not None:
@@ -166,7 +166,7 @@ def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
 def plan_json(path: str | Path, options: BuildOptions) -> str:
     """Load and assign one mission; the Plan IR as canonical JSON text."""
     from missionc.assign import plan_to_json
-    from missionc.emit.canonical import canonical_json
+    from missionc.canonical import canonical_json
 
     ctx = BuildContext(dataclasses.replace(options, stop_after="assign"))
     state = run(path, ctx)

@@ -19,8 +19,8 @@ import json
 import math
 from collections.abc import Mapping
 
+from missionc.canonical import canonical_json
 from missionc.emit.autopilot import SortieBuild
-from missionc.emit.canonical import canonical_json
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory

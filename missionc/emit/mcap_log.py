@@ -31,8 +31,8 @@ import numpy as np
 from mcap.writer import CompressionType, IndexType, Writer
 from numpy.typing import NDArray
 
+from missionc.canonical import canonical_json, e7_decimal, fmt_float
 from missionc.emit.autopilot import FleetSamples, SortieBuild
-from missionc.emit.canonical import canonical_json, e7_decimal, fmt_float
 from missionc.emit.geo import to_geodetic
 from missionc.emit.margins import clause_margins
 from missionc.emit.scene import FRAME, scene, stamp

@@ -11,7 +11,7 @@ The home position is `plannedHomePosition`, never an item.
 
 from __future__ import annotations
 
-from missionc.emit.canonical import canonical_json, e7_decimal
+from missionc.canonical import canonical_json, e7_decimal
 from missionc.emit.items import MissionItem
 from missionc.emit.sortie_items import SortieMission
 from missionc.ir.mission import Export

@@ -7,7 +7,7 @@ AUTOCONTINUE`, LF line endings. ArduPilot's row 0 is home; PX4 files have no hom
 
 from __future__ import annotations
 
-from missionc.emit.canonical import fmt_e7, fmt_fixed
+from missionc.canonical import fmt_e7, fmt_fixed
 from missionc.emit.items import MissionItem
 from missionc.emit.sortie_items import SortieMission, file_items
 from missionc.vehicle.firmware import FirmwareProfile

@@ -10,7 +10,7 @@ import dataclasses
 import enum
 from typing import Any
 
-from missionc.emit.canonical import canonical_json
+from missionc.canonical import canonical_json
 from missionc.ir.span import Span
 
 

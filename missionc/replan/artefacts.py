@@ -16,8 +16,8 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from missionc.canonical import canonical_json
 from missionc.emit import emit_artefacts
-from missionc.emit.canonical import canonical_json
 from missionc.emit.manifest import extend_manifest, sortie_paths
 from missionc.ir.mission import Event
 from missionc.replan.core import ReplanResult

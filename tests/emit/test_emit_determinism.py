@@ -11,8 +11,8 @@ from pathlib import Path
 
 import emit_scenario as S
 
+from missionc.canonical import canonical_json, fmt_e7, fmt_fixed, fmt_float
 from missionc.emit import emit_artefacts
-from missionc.emit.canonical import canonical_json, fmt_e7, fmt_fixed, fmt_float
 
 HERE = Path(__file__).resolve().parent
 
@@ -105,7 +105,7 @@ def test_dropping_linear_samples_keeps_the_safety_verdict() -> None:
 
 
 def test_extending_a_manifest_with_nothing_keeps_its_bytes() -> None:
-    from missionc.emit.canonical import canonical_json
+    from missionc.canonical import canonical_json
     from missionc.emit.manifest import extend_manifest
 
     doc = {"artefacts": {"a": "0" * 64}, "plan": {"x": 1.25, "y": 1e-6, "z": [0.1, 2.0, None]}}
