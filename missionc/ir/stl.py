@@ -123,7 +123,11 @@ class Const:
     value: bool
 
 
-Predicate = InBox | OutBox | Distance | Compare | PayloadCmp | PlanEvent | Const
+SpatialPredicate = InBox | OutBox | Distance | Compare
+"""Predicates on the drones' positions and velocities: real margins (metres)."""
+BooleanPredicate = PayloadCmp | PlanEvent | Const
+"""Predicates on discrete data: robustness ±inf."""
+Predicate = SpatialPredicate | BooleanPredicate
 
 # ------------------------------------------------------------------------------- operators
 

@@ -27,17 +27,12 @@ from numpy.typing import NDArray
 from missionc.ir.stl import (
     Always,
     And,
+    BooleanPredicate,
     Clause,
-    Compare,
-    Const,
-    Distance,
     Eventually,
-    InBox,
     Not,
     Or,
-    OutBox,
-    PayloadCmp,
-    PlanEvent,
+    SpatialPredicate,
     Spec,
     StlFormula,
     Until,
@@ -86,9 +81,9 @@ class Evaluator(Sampler):
         if cached is not None:
             return cached[1]
         hit: bool
-        if isinstance(f, PayloadCmp | PlanEvent | Const):
+        if isinstance(f, BooleanPredicate):
             hit = True
-        elif isinstance(f, InBox | OutBox | Distance | Compare):
+        elif isinstance(f, SpatialPredicate):
             hit = False
         elif isinstance(f, Not | Always | Eventually):
             hit = self.is_discrete(f.child)
@@ -104,7 +99,7 @@ class Evaluator(Sampler):
         """Robustness of f at the sorted unique sample indices idx (may be a read-only view)."""
         if idx.shape[0] == 0:
             return np.empty(0)
-        if self.is_discrete(f) and not isinstance(f, PayloadCmp | PlanEvent | Const):
+        if self.is_discrete(f) and not isinstance(f, BooleanPredicate):
             dense = self._dense.get(f)
             if dense is None:
                 dense = self._compute(f, self.full())
@@ -138,7 +133,7 @@ class Evaluator(Sampler):
     def _cost(self, f: StlFormula) -> int:
         if self.is_discrete(f):
             return 0
-        if isinstance(f, InBox | OutBox | Distance | Compare):
+        if isinstance(f, SpatialPredicate):
             return 1
         return 2
 
