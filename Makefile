@@ -19,6 +19,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check missionc tests bench
 	$(BIN)/ruff format --check missionc tests bench
 	$(BIN)/mypy
+	$(BIN)/lint-imports
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest -q
