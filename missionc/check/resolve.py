@@ -53,9 +53,28 @@ FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
 
 
 class _Ctx:
+    """The checking context: the source map, the sink, and the names declared so far."""
+
     def __init__(self, smap: SourceMap, sink: DiagnosticSink) -> None:
         self.smap = smap
         self.sink = sink
+        self.names: dict[str, Span] = {}
+        self.broken: set[str] = set()
+        """Stations defined with errors: no follow-up diagnostics about them."""
+
+    def declare(self, name: str, path: Path) -> bool:
+        """Declare a name once (MC202 for a second definition); False if it is a duplicate."""
+        span = self.smap.span((*path, "name"))
+        if name in self.names:
+            self.sink.error(
+                "MC202",
+                f"duplicate name `{name}`",
+                span,
+                hint=f"`{name}` is already defined at line {self.names[name].line}",
+            )
+            return False
+        self.names[name] = span
+        return True
 
     def span(self, path: Path) -> Span:
         return self.smap.span(path)
@@ -117,65 +136,8 @@ def resolve(
     o = data["origin"]
     origin = Origin(float(o["lat"]), float(o["lon"]), c.q(o["alt"], Dim.LENGTH, ("origin", "alt")))
     ws = c.box(data["workspace"], ("workspace",), "the workspace") or Box((0, 0, 0), (0, 0, 0))
-
-    names: dict[str, Span] = {}
-
-    def declare(name: str, path: Path) -> bool:
-        span = c.smap.span((*path, "name"))
-        if name in names:
-            sink.error(
-                "MC202",
-                f"duplicate name `{name}`",
-                span,
-                hint=f"`{name}` is already defined at line {names[name].line}",
-            )
-            return False
-        names[name] = span
-        return True
-
-    broken: set[str] = set()  # stations defined with errors: no follow-up diagnostics
-
-    def regions(
-        key: str, what: str, in_workspace: bool
-    ) -> list[tuple[int, dict[str, Any], Box, Span]]:
-        """(index, item, box, span) of the valid boxes of section `key`, each declared once;
-        MC210 when one must lie in the workspace and does not."""
-        out = []
-        for i, d in enumerate(data.get(key) or []):
-            p: Path = (key, i)
-            b = c.box(d, p, f"{what} `{d['name']}`")
-            if b is None and key == "stations":
-                broken.add(d["name"])
-            if declare(d["name"], p) and b:
-                out.append((i, d, b, c.span(p)))
-                if in_workspace and not b.inside(ws):
-                    sink.error(
-                        "MC210",
-                        f"{what} `{d['name']}` is not inside the workspace",
-                        c.span(p),
-                        hint=f"move the {what} or enlarge the workspace",
-                    )
-        return out
-
-    obstacles = [
-        Obstacle(d["name"], b, ObstacleKind.BOX, span)
-        for _, d, b, span in regions("obstacles", "obstacle", False)
-    ]
-    stations = [
-        Station(d["name"], b, span) for _, d, b, span in regions("stations", "station", True)
-    ]
-    homes = [Home(d["name"], b, span) for _, d, b, span in regions("homes", "home", True)]
-    targets = [
-        Target(
-            d["name"],
-            b,
-            span,
-            c.vec(d["wire_point"], Dim.LENGTH, ("targets", i, "wire_point"))
-            if "wire_point" in d
-            else None,
-        )
-        for i, d, b, span in regions("targets", "target", False)
-    ]
+    obstacles, stations, homes, targets = _regions(c, data, ws)
+    declare = c.declare
 
     line = None
     if "powerline" in data:
@@ -185,62 +147,9 @@ def resolve(
             obstacles.extend(line.obstacles)
 
     timing = _timing(c, data["timing"])
-    sf = data["safety"]
-    safety = Safety(
-        c.q(sf["separation"], Dim.LENGTH, ("safety", "separation")),
-        c.q(sf["epsilon"], Dim.LENGTH, ("safety", "epsilon")),
-    )
-    if safety.separation < 0 or safety.epsilon < 0:
-        sink.error(
-            "MC214",
-            "separation and epsilon must not be negative",
-            c.span(("safety",)),
-            hint="distances are metres, 0 or more",
-        )
-
-    station_names = {s.name for s in stations}
-    home_names = {h.name for h in homes} | station_names
-    drones: list[Drone] = []
-    for i, d in enumerate(data["drones"]):
-        p = ("drones", i)
-        drone = _drone(c, d, p, stations, station_names, home_names, names, broken, timing)
-        if declare(d["name"], p) and drone is not None:
-            drones.append(drone)
-    _check_pads(c, drones, safety)
-    if drones and not any(d.role is DroneRole.ACTIVE for d in drones):
-        sink.error(
-            "MC215",
-            "the mission has no active drone",
-            smap.span(("drones",), key=True),
-            hint="set `role: active` on at least one drone",
-        )
-    if not targets:
-        sink.error(
-            "MC216",
-            "the mission has no target",
-            c.span(()),
-            hint="add `targets:` or a `powerline:` section whose spans fit diverters",
-        )
-
-    for t in targets:
-        if not t.box.inside(ws):
-            sink.error(
-                "MC205",
-                f"target `{t.name}` is outside the workspace",
-                t.span,
-                hint="enlarge the workspace or move the target",
-            )
-        for ob in obstacles:
-            if t.box.intersects(ob.box):
-                sink.error(
-                    "MC204",
-                    f"target `{t.name}` overlaps obstacle `{ob.name}`",
-                    t.span,
-                    hint="move the target, or reduce the obstacle's clearance"
-                    if ob.kind is not ObstacleKind.BOX
-                    else "move the target or the obstacle",
-                )
-                break
+    safety = _safety(c, data["safety"])
+    drones = _drones(c, data["drones"], stations, homes, timing, safety)
+    _check_targets(c, targets, obstacles, ws)
 
     mission_name = str(data["mission"])
     objective = _objective(c, data.get("objective") or {})
@@ -250,32 +159,12 @@ def resolve(
     )
     solver = _solver(c, data.get("solver") or {})
     export = _export(c, data.get("export") or {})
-
-    requirements: list[Requirement] = []
-    region_names = (
-        station_names
-        | {h.name for h in homes}
-        | {t.name for t in targets}
-        | {o.name for o in obstacles}
-        | {"workspace"}
-    )
-    for i, d in enumerate(data.get("requirements") or []):
-        p = ("requirements", i)
-        if not declare(d["name"], p):
-            continue
-        if parse_formula is None:
-            continue
-        from missionc.syntax.yaml_source import locate_in_scalar
-
-        text = str(d["formula"])
-        try:
-            f = parse_formula(text, locate_in_scalar(smap, (*p, "formula"), text), timing.horizon)
-        except MissionError as exc:
-            sink.extend(exc.diagnostics)
-            continue
-        if check_formula is not None:
-            sink.extend(check_formula(f, [dr.name for dr in drones], region_names, timing.horizon))
-        requirements.append(Requirement(d["name"], text, f, c.span(p)))
+    names = {
+        "workspace",
+        *(r.name for group in (stations, homes, targets, obstacles) for r in group),
+    }
+    formulas = (parse_formula, check_formula)
+    requirements = _requirements(c, data.get("requirements") or [], drones, names, timing, formulas)
 
     events = _events(c, data.get("events") or [], declare, drones, targets, stations, timing)
 
@@ -307,9 +196,170 @@ def resolve(
     )
 
 
-def _powerline(
-    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]
-) -> powerline.GeneratedLine | None:
+def _region_boxes(
+    c: _Ctx, data: dict[str, Any], key: str, what: str, ws: Box, in_workspace: bool
+) -> list[tuple[int, dict[str, Any], Box, Span]]:
+    """(index, item, box, span) of the valid boxes of section `key`, each declared once;
+    MC210 when one must lie in the workspace and does not."""
+    out = []
+    for i, d in enumerate(data.get(key) or []):
+        p: Path = (key, i)
+        b = c.box(d, p, f"{what} `{d['name']}`")
+        if b is None and key == "stations":
+            c.broken.add(d["name"])
+        if c.declare(d["name"], p) and b:
+            out.append((i, d, b, c.span(p)))
+            if in_workspace and not b.inside(ws):
+                c.sink.error(
+                    "MC210",
+                    f"{what} `{d['name']}` is not inside the workspace",
+                    c.span(p),
+                    hint=f"move the {what} or enlarge the workspace",
+                )
+    return out
+
+
+def _regions(
+    c: _Ctx, data: dict[str, Any], ws: Box
+) -> tuple[list[Obstacle], list[Station], list[Home], list[Target]]:
+    """The obstacles, stations, homes and targets the file lists (not the power line's)."""
+    obstacles = [
+        Obstacle(d["name"], b, ObstacleKind.BOX, span)
+        for _, d, b, span in _region_boxes(c, data, "obstacles", "obstacle", ws, False)
+    ]
+    stations = [
+        Station(d["name"], b, span)
+        for _, d, b, span in _region_boxes(c, data, "stations", "station", ws, True)
+    ]
+    homes = [
+        Home(d["name"], b, span)
+        for _, d, b, span in _region_boxes(c, data, "homes", "home", ws, True)
+    ]
+    targets = [
+        Target(
+            d["name"],
+            b,
+            span,
+            c.vec(d["wire_point"], Dim.LENGTH, ("targets", i, "wire_point"))
+            if "wire_point" in d
+            else None,
+        )
+        for i, d, b, span in _region_boxes(c, data, "targets", "target", ws, False)
+    ]
+    return obstacles, stations, homes, targets
+
+
+def _safety(c: _Ctx, sf: dict[str, Any]) -> Safety:
+    safety = Safety(
+        c.q(sf["separation"], Dim.LENGTH, ("safety", "separation")),
+        c.q(sf["epsilon"], Dim.LENGTH, ("safety", "epsilon")),
+    )
+    if safety.separation < 0 or safety.epsilon < 0:
+        c.sink.error(
+            "MC214",
+            "separation and epsilon must not be negative",
+            c.span(("safety",)),
+            hint="distances are metres, 0 or more",
+        )
+    return safety
+
+
+def _drones(
+    c: _Ctx,
+    items: list[dict[str, Any]],
+    stations: list[Station],
+    homes: list[Home],
+    timing: Timing,
+    safety: Safety,
+) -> list[Drone]:
+    """The drones, their pads apart (MC213) and at least one active (MC215)."""
+    station_names = {s.name for s in stations}
+    home_names = {h.name for h in homes} | station_names
+    drones: list[Drone] = []
+    for i, d in enumerate(items):
+        p = ("drones", i)
+        drone = _drone(c, d, p, stations, station_names, home_names, c.names, c.broken, timing)
+        if c.declare(d["name"], p) and drone is not None:
+            drones.append(drone)
+    _check_pads(c, drones, safety)
+    if drones and not any(d.role is DroneRole.ACTIVE for d in drones):
+        c.sink.error(
+            "MC215",
+            "the mission has no active drone",
+            c.smap.span(("drones",), key=True),
+            hint="set `role: active` on at least one drone",
+        )
+    return drones
+
+
+def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws: Box) -> None:
+    """At least one target (MC216), each in the workspace (MC205) and clear of the
+    obstacles (MC204)."""
+    if not targets:
+        c.sink.error(
+            "MC216",
+            "the mission has no target",
+            c.span(()),
+            hint="add `targets:` or a `powerline:` section whose spans fit diverters",
+        )
+    for t in targets:
+        if not t.box.inside(ws):
+            c.sink.error(
+                "MC205",
+                f"target `{t.name}` is outside the workspace",
+                t.span,
+                hint="enlarge the workspace or move the target",
+            )
+        for ob in obstacles:
+            if t.box.intersects(ob.box):
+                c.sink.error(
+                    "MC204",
+                    f"target `{t.name}` overlaps obstacle `{ob.name}`",
+                    t.span,
+                    hint="move the target, or reduce the obstacle's clearance"
+                    if ob.kind is not ObstacleKind.BOX
+                    else "move the target or the obstacle",
+                )
+                break
+
+
+def _requirements(
+    c: _Ctx,
+    items: list[dict[str, Any]],
+    drones: list[Drone],
+    region_names: set[str],
+    timing: Timing,
+    formulas: tuple[FormulaParser | None, Callable[..., list[Any]] | None],
+) -> list[Requirement]:
+    """The requirements whose formulas parse (and check) against the drones and the regions
+    named, with the expression language's parser and checker `formulas`."""
+    from missionc.syntax.yaml_source import locate_in_scalar
+
+    parse_formula, check_formula = formulas
+    out: list[Requirement] = []
+    for i, d in enumerate(items):
+        p = ("requirements", i)
+        if not c.declare(d["name"], p):
+            continue
+        if parse_formula is None:
+            continue
+        text = str(d["formula"])
+        try:
+            f = parse_formula(text, locate_in_scalar(c.smap, (*p, "formula"), text), timing.horizon)
+        except MissionError as exc:
+            c.sink.extend(exc.diagnostics)
+            continue
+        if check_formula is not None:
+            c.sink.extend(
+                check_formula(f, [dr.name for dr in drones], region_names, timing.horizon)
+            )
+        out.append(Requirement(d["name"], text, f, c.span(p)))
+    return out
+
+
+def _towers(c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]) -> list[Tower] | None:
+    """The power line's towers (MC217 for a bad one); None when two consecutive towers
+    stand at the same place."""
     base: Path = ("powerline",)
     towers: list[Tower] = []
     for i, t in enumerate(d["towers"]):
@@ -341,10 +391,16 @@ def _powerline(
                 hint="consecutive towers must be apart",
             )
             return None
+    return towers
+
+
+def _wires(c: _Ctx, d: dict[str, Any]) -> list[powerline.WireSpec]:
+    """The power line's wires, each named once."""
+    base: Path = ("powerline",)
     wires: list[powerline.WireSpec] = []
     wire_names: set[str] = set()
     for i, w in enumerate(d["wires"]):
-        p = (*base, "wires", i)
+        p: Path = (*base, "wires", i)
         if w["name"] in wire_names:
             c.sink.error(
                 "MC202",
@@ -363,6 +419,18 @@ def _powerline(
                 c.span(p),
             )
         )
+    return wires
+
+
+def _powerline(
+    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]
+) -> powerline.GeneratedLine | None:
+    """The targets and obstacles of a `powerline` section (MC217, MC218), or None."""
+    base: Path = ("powerline",)
+    towers = _towers(c, d, declare)
+    if towers is None:
+        return None
+    wires = _wires(c, d)
     spacing = c.q(d["spacing"], Dim.LENGTH, (*base, "spacing"))
     keep = c.q(d["keep_clear"], Dim.LENGTH, (*base, "keep_clear"))
     hold = d["hold"]
@@ -464,21 +532,17 @@ def _timing(c: _Ctx, d: dict[str, Any]) -> Timing:
     return Timing(horizon, t_ins, t_rs, period, sample)
 
 
-def _drone(
+def _drone_places(
     c: _Ctx,
     d: dict[str, Any],
     p: Path,
-    stations: list[Station],
     station_names: set[str],
     home_names: set[str],
     names: dict[str, Span],
-    broken: set[str],
-    timing: Timing,
-) -> Drone | None:
+) -> bool:
+    """Whether the drone starts at a station (MC206) and its home is known (MC201)."""
     ok = True
     start = d["start"]
-    if start in broken:
-        return None
     if start not in station_names:
         what = "is not a station" if start in names else "is not defined"
         c.sink.error(
@@ -497,6 +561,13 @@ def _drone(
             hint=did_you_mean(home, home_names),
         )
         ok = False
+    return ok
+
+
+def _drone_limits(c: _Ctx, d: dict[str, Any], p: Path) -> tuple[bool, Vec3, Vec3]:
+    """Whether the capacity (MC207) and the velocity and acceleration limits (MC219) are
+    positive, and those limits."""
+    ok = True
     capacity = d["capacity"]
     if capacity < 1:
         c.sink.error(
@@ -517,6 +588,27 @@ def _drone(
                 hint="a zero limit forbids motion on that axis",
             )
             ok = False
+    return ok, v_max, a_max
+
+
+def _drone(
+    c: _Ctx,
+    d: dict[str, Any],
+    p: Path,
+    stations: list[Station],
+    station_names: set[str],
+    home_names: set[str],
+    names: dict[str, Span],
+    broken: set[str],
+    timing: Timing,
+) -> Drone | None:
+    start = d["start"]
+    if start in broken:
+        return None
+    ok = _drone_places(c, d, p, station_names, home_names, names)
+    home = d.get("home", start)
+    limits_ok, v_max, a_max = _drone_limits(c, d, p)
+    ok = ok and limits_ok
     ready = c.q(d.get("available_from"), Dim.TIME, (*p, "available_from"), 0.0)
     if not 0 <= ready < timing.horizon:
         c.sink.error(
@@ -544,7 +636,16 @@ def _drone(
             return None
     role = DroneRole(d.get("role", "active"))
     return Drone(
-        d["name"], start, home, capacity, v_max, a_max, pad, role, c.span(p), available_from=ready
+        d["name"],
+        start,
+        home,
+        d["capacity"],
+        v_max,
+        a_max,
+        pad,
+        role,
+        c.span(p),
+        available_from=ready,
     )
 
 
