@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Mapping
 from typing import Any
 
 import casadi as ca
@@ -30,11 +31,12 @@ from numpy.typing import NDArray
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
+from missionc.ir.stl import Spec
 from missionc.ir.trajectory import SolverReport, Trajectory
 from missionc.stl.lower import lower_scheduled
 from missionc.stl.signals import finish_time, payload_signal
 from missionc.stl.smooth_robustness import SmoothOptions, casadi_robustness, smooth_clauses
-from missionc.trajectory.box_windows import all_windows
+from missionc.trajectory.box_windows import DroneWindows, all_windows
 from missionc.trajectory.clauses import nlp_clauses
 from missionc.trajectory.epigraph import RHO_CAP, GroupSolution, build_rows
 from missionc.trajectory.guess import drone_guess, obstacle_set
@@ -71,36 +73,12 @@ def optimise_smooth(
     x = ca.SX.sym("x", lay.nx)
     m_s = ca.DM(sampling_matrices(n, per, T, stride))
     times = np.arange(m_s.shape[0], dtype=np.float64) * (T * stride / per)
-    positions: dict[str, Any] = {}
-    lbx, ubx, x0 = np.full(lay.nx, -np.inf), np.full(lay.nx, np.inf), np.zeros(lay.nx)
-    energy = ca.SX(0)
-    for g, d in enumerate(free):
-        drone, win = mission.drone(d), windows[d]
-        base, m = g * lay.block, 3 * (n + 1)
-        pm = ca.reshape(x[base : base + m], 3, n + 1).T
-        vm = ca.reshape(x[base + m : base + 2 * m], 3, n + 1).T
-        positions[d] = ca.mtimes(m_s, ca.vertcat(pm, vm))
-        lay.pack(x0, g, *guess[d])
-        vmax = np.asarray(drone.v_max)
-        vcols = lay.vcol(g, np.arange(n + 1)[:, None], np.arange(3)[None, :])
-        lbx[vcols], ubx[vcols] = -vmax, vmax
-        k_pin = max(win.pinned_until, 0)
-        for k in range(k_pin + 1):
-            pc, vc = lay.pcol(g, k, np.arange(3)), lay.vcol(g, k, np.arange(3))
-            lbx[pc] = ubx[pc] = np.asarray(win.pad)
-            lbx[vc] = ubx[vc] = 0.0
-        dlt = pm[k_pin + 1 :, :] - pm[k_pin:-1, :] - T * vm[k_pin:-1, :]
-        energy = energy + ENERGY_GAIN / T**3 * ca.sumsqr(dlt)
+    positions, lbx, ubx, x0, energy = _free_drones(mission, lay, windows, guess, x, m_s)
     for d in sorted(windows):
         if d not in free:
             dense = sample_arrays(*guess[d], T, timing.sample_period)[1]
             positions[d] = ca.SX(ca.DM(dense[::stride]))
-    spec = dataclasses.replace(
-        full_spec,
-        clauses=tuple(
-            c for c in full_spec.clauses if c.drone is None or c.drone in free or c.peer in free
-        ),
-    )
+    spec = _involving(full_spec, free)
     opts_s = SmoothOptions.from_mission(mission.smoothing)
     payload = {d: payload_signal(mission, plan, d, times) for d in sorted(windows)}
     finish = {d: finish_time(plan, d) for d in sorted(windows)}
@@ -113,18 +91,7 @@ def optimise_smooth(
     lbg = np.concatenate([lbl, [0.0]])
     ubg = np.concatenate([ubl, [np.inf]])
     w = max(mission.objective.energy_weight, 1e-6)
-    opts: dict[str, Any] = {
-        "ipopt.print_level": 0,
-        "ipopt.sb": "yes",
-        "print_time": False,
-        "ipopt.tol": mission.solver.nlp_tol,
-        "ipopt.acceptable_tol": 1e-4,
-        "ipopt.max_iter": mission.solver.nlp_max_iter,
-        "ipopt.linear_solver": "mumps",
-        "ipopt.hessian_approximation": "limited-memory",
-    }
-    if settings.max_seconds is not None:
-        opts["ipopt.max_cpu_time"] = settings.max_seconds
+    opts = _ipopt_options(mission, settings)
     solver = ca.nlpsol("smooth", "ipopt", {"x": x, "f": -x[lay.rho] + w * energy, "g": g_all}, opts)
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     stats = solver.stats()
@@ -150,26 +117,7 @@ def optimise_smooth(
         worst,
         time.perf_counter() - t0,
     )
-    eps = mission.safety.epsilon
-    exact = _exact(mission, plan, full_spec, state)
-    if not report.success or exact < eps:
-        why = (
-            f"IPOPT returned {report.status}"
-            if not report.success
-            else (f"exact robustness {exact:.3f} of the smooth optimum is below ε = {eps:g}")
-        )
-        span = mission.drone(free[0]).span if free else mission.span
-        raise MissionError(
-            [
-                Diagnostic(
-                    "MC404",
-                    f"smooth trajectory optimisation failed: {why}; tightest clauses: "
-                    + ", ".join(worst),
-                    span,
-                    hint="try `solver: {formulation: epigraph}`, more time in the plan, or ε lower",
-                )
-            ]
-        )
+    _require_epsilon(mission, free, report, _exact(mission, plan, full_spec, state), worst)
     trajectory = Trajectory(
         mission.name,
         T,
@@ -178,6 +126,96 @@ def optimise_smooth(
         (report,),
     )
     return trajectory, StageLog((group,), time.perf_counter() - t0)
+
+
+def _involving(spec: Spec, free: tuple[str, ...]) -> Spec:
+    """The clauses of `spec` that involve a drone of the NLP (the others are constants)."""
+    return dataclasses.replace(
+        spec,
+        clauses=tuple(
+            c for c in spec.clauses if c.drone is None or c.drone in free or c.peer in free
+        ),
+    )
+
+
+def _free_drones(
+    mission: Mission,
+    lay: Layout,
+    windows: Mapping[str, DroneWindows],
+    guess: Mapping[str, tuple[FloatArray, FloatArray]],
+    x: Any,
+    m_s: Any,
+) -> tuple[dict[str, Any], FloatArray, FloatArray, FloatArray, Any]:
+    """Per free drone: its symbolic positions at the NLP samples, |v| ≤ v_max, the pad
+    pinned before take-off, the guess as start; and the energy ∫|a|² dt of all of them."""
+    T, n = lay.period, lay.n
+    positions: dict[str, Any] = {}
+    lbx, ubx, x0 = np.full(lay.nx, -np.inf), np.full(lay.nx, np.inf), np.zeros(lay.nx)
+    energy = ca.SX(0)
+    for g, d in enumerate(lay.drones):
+        drone, win = mission.drone(d), windows[d]
+        base, m = g * lay.block, 3 * (n + 1)
+        pm = ca.reshape(x[base : base + m], 3, n + 1).T
+        vm = ca.reshape(x[base + m : base + 2 * m], 3, n + 1).T
+        positions[d] = ca.mtimes(m_s, ca.vertcat(pm, vm))
+        lay.pack(x0, g, *guess[d])
+        vmax = np.asarray(drone.v_max)
+        vcols = lay.vcol(g, np.arange(n + 1)[:, None], np.arange(3)[None, :])
+        lbx[vcols], ubx[vcols] = -vmax, vmax
+        k_pin = max(win.pinned_until, 0)
+        for k in range(k_pin + 1):
+            pc, vc = lay.pcol(g, k, np.arange(3)), lay.vcol(g, k, np.arange(3))
+            lbx[pc] = ubx[pc] = np.asarray(win.pad)
+            lbx[vc] = ubx[vc] = 0.0
+        dlt = pm[k_pin + 1 :, :] - pm[k_pin:-1, :] - T * vm[k_pin:-1, :]
+        energy = energy + ENERGY_GAIN / T**3 * ca.sumsqr(dlt)
+    return positions, lbx, ubx, x0, energy
+
+
+def _ipopt_options(mission: Mission, settings: TrajectorySettings) -> dict[str, Any]:
+    opts: dict[str, Any] = {
+        "ipopt.print_level": 0,
+        "ipopt.sb": "yes",
+        "print_time": False,
+        "ipopt.tol": mission.solver.nlp_tol,
+        "ipopt.acceptable_tol": 1e-4,
+        "ipopt.max_iter": mission.solver.nlp_max_iter,
+        "ipopt.linear_solver": "mumps",
+        "ipopt.hessian_approximation": "limited-memory",
+    }
+    if settings.max_seconds is not None:
+        opts["ipopt.max_cpu_time"] = settings.max_seconds
+    return opts
+
+
+def _require_epsilon(
+    mission: Mission,
+    free: tuple[str, ...],
+    report: SolverReport,
+    exact: float,
+    worst: tuple[str, ...],
+) -> None:
+    """MC404 when IPOPT failed or the exact robustness of the optimum is below ε."""
+    eps = mission.safety.epsilon
+    if report.success and exact >= eps:
+        return
+    why = (
+        f"IPOPT returned {report.status}"
+        if not report.success
+        else (f"exact robustness {exact:.3f} of the smooth optimum is below ε = {eps:g}")
+    )
+    span = mission.drone(free[0]).span if free else mission.span
+    raise MissionError(
+        [
+            Diagnostic(
+                "MC404",
+                f"smooth trajectory optimisation failed: {why}; tightest clauses: "
+                + ", ".join(worst),
+                span,
+                hint="try `solver: {formulation: epigraph}`, more time in the plan, or ε lower",
+            )
+        ]
+    )
 
 
 def _exact(
