@@ -14,18 +14,21 @@ waypoint), with a DO_GRIPPER release after each target hold, and NAV_LAND at the
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from missionc.emit.geo import to_enu, to_geodetic
 from missionc.emit.items import GRIPPER_RELEASE, SPEED_TYPE_GROUND, MissionItem
-from missionc.emit.waypoints import NodeKind, SortiePath, with_positions
+from missionc.emit.waypoints import NodeKind, PathNode, SortiePath, with_positions
 from missionc.ir.mission import AltitudeMode, Mission
 from missionc.ir.plan import Sortie
 from missionc.ir.span import Span
 from missionc.vehicle.firmware import FirmwareProfile
 from missionc.vehicle.mavlink import Cmd, Frame
+
+FloatArray = NDArray[np.float64]
 
 SPEED_DECIMALS = 2
 HOLD_DECIMALS = 2
@@ -78,6 +81,118 @@ def sortie_start(mission: Mission, sortie: Sortie, previous: Sortie | None) -> f
     return previous.refill_end if previous is not None else 0.0
 
 
+@dataclass
+class _Items:
+    """The items of one sortie as they are written, each with the mission time at which the
+    autopilot makes it current, and the transmitted coordinates of the path's nodes."""
+
+    mission: Mission
+    lat_e7: NDArray[np.int64]
+    lon_e7: NDArray[np.int64]
+    amsl: FloatArray
+    relative: bool
+    drone_span: Span
+    items: list[MissionItem] = field(default_factory=list)
+    starts: list[float] = field(default_factory=list)
+
+    def add(self, item: MissionItem, start: float) -> None:
+        self.items.append(item)
+        self.starts.append(start)
+
+    def delay(self, seconds: float, what: str, start: float) -> None:
+        self.add(_delay_item(seconds, what, self.drone_span), start)
+
+    def alt(self, i: int) -> float:
+        value = float(self.amsl[i]) - float(self.amsl[0]) if self.relative else float(self.amsl[i])
+        return round(value, ALT_DECIMALS) + 0.0
+
+    def nav(self, cmd: Cmd, i: int, p1: float, what: str, target: str | None = None) -> MissionItem:
+        span = self.mission.target(target).span if target else self.drone_span
+        return MissionItem(
+            int(cmd),
+            int(Frame.GLOBAL_RELATIVE_ALT if self.relative else Frame.GLOBAL),
+            (p1, 0.0, 0.0, 0.0),
+            int(self.lat_e7[i]),
+            int(self.lon_e7[i]),
+            self.alt(i),
+            what=what,
+            span=span,
+        )
+
+
+def _takeoff_items(w: _Items, sortie: Sortie, flown: SortiePath, start_time: float) -> None:
+    """The wait for the take-off time (with `export.nav_delay`), NAV_TAKEOFF and the wait at
+    the top of the climb."""
+    wait = round(sortie.takeoff - start_time, HOLD_DECIMALS)
+    if w.mission.export.nav_delay and wait > 0:
+        w.delay(wait, f"wait for take-off at t = {sortie.takeoff:g} s", start_time)
+    nodes = flown.nodes
+    w.add(w.nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"), sortie.takeoff)
+    climb_wait = round(nodes[1].hold, HOLD_DECIMALS)
+    if climb_wait > 0:  # NAV_TAKEOFF has no hold parameter
+        w.delay(climb_wait, f"wait {climb_wait:g} s after take-off", nodes[1].time)
+
+
+def _node_items(
+    w: _Items, node: PathNode, i: int, leave: float, hold: float, profile: FirmwareProfile
+) -> None:
+    """The waypoint of node i (a hold at a target with its release, a cruise waypoint or
+    the point above the landing spot), left for at `leave`, with its hold."""
+    # A fractional wait on a firmware that keeps waypoint holds in whole seconds is a
+    # NAV_DELAY after the waypoint instead (it takes fractional seconds).
+    delay = profile.whole_second_holds and hold != math.floor(hold)
+    p1 = 0.0 if delay else hold
+    if node.kind is NodeKind.HOLD:
+        w.add(w.nav(Cmd.NAV_WAYPOINT, i, p1, f"hold at {node.target}", node.target), leave)
+        if delay:
+            w.delay(hold, f"hold at {node.target}", node.time)
+        w.add(
+            MissionItem(
+                int(Cmd.DO_GRIPPER),
+                int(Frame.MISSION),
+                (1.0, GRIPPER_RELEASE, 0.0, 0.0),
+                what=f"release a diverter at {node.target}",
+                span=w.mission.target(node.target).span if node.target else w.drone_span,
+            ),
+            node.depart,
+        )
+    else:
+        what = "above the landing spot" if node.kind is NodeKind.PRELAND else "waypoint"
+        w.add(w.nav(Cmd.NAV_WAYPOINT, i, p1, what), leave)
+        if delay:
+            w.delay(hold, f"wait {hold:g} s", node.time)
+
+
+def _route_items(w: _Items, sortie: Sortie, flown: SortiePath, profile: FirmwareProfile) -> None:
+    """From the climb to NAV_LAND: a speed change where the leg speed changes, each node's
+    waypoint and hold."""
+    nodes = flown.nodes
+    speeds = flown.leg_speeds()
+    speed_now: float | None = None
+    for i in range(2, len(nodes)):
+        node = nodes[i]
+        leave = nodes[i - 1].depart  # the autopilot heads for node i from then on
+        if node.kind is NodeKind.LAND:
+            w.add(w.nav(Cmd.NAV_LAND, i, 0.0, f"land at {sortie.end_station}"), leave)
+            break
+        if node.kind is NodeKind.DESCENT:  # part of NAV_LAND's descent
+            continue
+        speed = round(max(speeds[i - 2], 0.0), SPEED_DECIMALS)
+        if speed > 0 and speed != speed_now:
+            w.add(
+                MissionItem(
+                    int(Cmd.DO_CHANGE_SPEED),
+                    int(Frame.MISSION),
+                    (SPEED_TYPE_GROUND, speed, -1.0, 0.0),
+                    what=f"speed {speed:g} m/s",
+                    span=w.drone_span,
+                ),
+                leave,
+            )
+            speed_now = speed
+        _node_items(w, node, i, leave, round(node.hold, HOLD_DECIMALS), profile)
+
+
 def build_sortie(
     mission: Mission,
     sortie: Sortie,
@@ -86,112 +201,24 @@ def build_sortie(
     start_time: float,
 ) -> SortieMission:
     """Mission items of one sortie and the path through the coordinates they transmit."""
-    exp = mission.export
     enu = np.asarray([n.position for n in path.nodes], dtype=np.float64)
     lat_e7, lon_e7, amsl = to_geodetic(mission.origin, enu)
     amsl = np.round(amsl, ALT_DECIMALS)
     flown = with_positions(path, to_enu(mission.origin, lat_e7, lon_e7, amsl))
-    home_amsl = float(amsl[0])
-    relative = exp.altitude_mode is AltitudeMode.RELATIVE
-    nav_frame = Frame.GLOBAL_RELATIVE_ALT if relative else Frame.GLOBAL
-
-    drone_span = mission.drone(sortie.drone).span
-
-    def alt(i: int) -> float:
-        value = float(amsl[i]) - home_amsl if relative else float(amsl[i])
-        return round(value, ALT_DECIMALS) + 0.0
-
-    def nav(cmd: Cmd, i: int, p1: float, what: str, target: str | None = None) -> MissionItem:
-        span = mission.target(target).span if target else drone_span
-        return MissionItem(
-            int(cmd),
-            int(nav_frame),
-            (p1, 0.0, 0.0, 0.0),
-            int(lat_e7[i]),
-            int(lon_e7[i]),
-            alt(i),
-            what=what,
-            span=span,
-        )
-
-    items: list[MissionItem] = []
-    starts: list[float] = []
-
-    def add(item: MissionItem, start: float) -> None:
-        items.append(item)
-        starts.append(start)
-
-    wait = round(sortie.takeoff - start_time, HOLD_DECIMALS)
-    if exp.nav_delay and wait > 0:
-        add(
-            _delay_item(wait, f"wait for take-off at t = {sortie.takeoff:g} s", drone_span),
-            start_time,
-        )
-    nodes = flown.nodes
-    add(nav(Cmd.NAV_TAKEOFF, 1, 0.0, f"take-off at {sortie.start_station}"), sortie.takeoff)
-    climb_wait = round(nodes[1].hold, HOLD_DECIMALS)
-    if climb_wait > 0:  # NAV_TAKEOFF has no hold parameter
-        add(
-            _delay_item(climb_wait, f"wait {climb_wait:g} s after take-off", drone_span),
-            nodes[1].time,
-        )
-    speeds = flown.leg_speeds()
-    speed_now: float | None = None
-    for i in range(2, len(nodes)):
-        node = nodes[i]
-        leave = nodes[i - 1].depart  # the autopilot heads for node i from then on
-        if node.kind is NodeKind.LAND:
-            add(nav(Cmd.NAV_LAND, i, 0.0, f"land at {sortie.end_station}"), leave)
-            break
-        if node.kind is NodeKind.DESCENT:  # part of NAV_LAND's descent
-            continue
-        speed = round(max(speeds[i - 2], 0.0), SPEED_DECIMALS)
-        if speed > 0 and speed != speed_now:
-            add(
-                MissionItem(
-                    int(Cmd.DO_CHANGE_SPEED),
-                    int(Frame.MISSION),
-                    (SPEED_TYPE_GROUND, speed, -1.0, 0.0),
-                    what=f"speed {speed:g} m/s",
-                    span=drone_span,
-                ),
-                leave,
-            )
-            speed_now = speed
-        hold = round(node.hold, HOLD_DECIMALS)
-        # A fractional wait on a firmware that keeps waypoint holds in whole seconds is a
-        # NAV_DELAY after the waypoint instead (it takes fractional seconds).
-        delay = profile.whole_second_holds and hold != math.floor(hold)
-        p1 = 0.0 if delay else hold
-        if node.kind is NodeKind.HOLD:
-            add(nav(Cmd.NAV_WAYPOINT, i, p1, f"hold at {node.target}", node.target), leave)
-            if delay:
-                add(_delay_item(hold, f"hold at {node.target}", drone_span), node.time)
-            add(
-                MissionItem(
-                    int(Cmd.DO_GRIPPER),
-                    int(Frame.MISSION),
-                    (1.0, GRIPPER_RELEASE, 0.0, 0.0),
-                    what=f"release a diverter at {node.target}",
-                    span=mission.target(node.target).span if node.target else drone_span,
-                ),
-                node.depart,
-            )
-        else:
-            what = "above the landing spot" if node.kind is NodeKind.PRELAND else "waypoint"
-            add(nav(Cmd.NAV_WAYPOINT, i, p1, what), leave)
-            if delay:
-                add(_delay_item(hold, f"wait {hold:g} s", drone_span), node.time)
+    relative = mission.export.altitude_mode is AltitudeMode.RELATIVE
+    w = _Items(mission, lat_e7, lon_e7, amsl, relative, mission.drone(sortie.drone).span)
+    _takeoff_items(w, sortie, flown, start_time)
+    _route_items(w, sortie, flown, profile)
     return SortieMission(
         drone=sortie.drone,
         sortie=sortie.index,
         home_lat_e7=int(lat_e7[0]),
         home_lon_e7=int(lon_e7[0]),
-        home_alt_amsl=home_amsl,
-        items=tuple(items),
+        home_alt_amsl=float(amsl[0]),
+        items=tuple(w.items),
         flown=flown,
         start_time=start_time,
-        starts=tuple(starts),
+        starts=tuple(w.starts),
     )
 
 
