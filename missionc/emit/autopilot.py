@@ -107,9 +107,7 @@ def build_sorties(
                 sortie,
                 tol,
                 mission.timing.sample_period,
-                profile.min_takeoff_climb,
-                profile.takeoff_speed,
-                profile.descent,
+                profile,
                 CATCH_UP * float(np.linalg.norm(mission.drone(dp.drone).v_max)),
             )
             start = sortie_start(mission, sortie, previous)

@@ -29,6 +29,7 @@ from missionc.ir.mission import Vec3
 from missionc.ir.plan import Sortie
 from missionc.vehicle.autopilot_path import LAND_FLARE, MIN_LEG_SPEED
 from missionc.vehicle.clock import nearest_index
+from missionc.vehicle.firmware import FirmwareProfile
 
 FloatArray = NDArray[np.float64]
 
@@ -120,25 +121,69 @@ def _split(
     return kept
 
 
+def _climb_index(pos: FloatArray, i0: int, first: int, tol: float, min_climb: float) -> int:
+    """The sample where the vertical take-off climb ends: the last one the trajectory stays
+    within `tol` above the pad, at least `min_climb` high when the trajectory gets there,
+    and before the first hold."""
+    pad = pos[i0]
+    horiz = np.linalg.norm(pos[i0 : first + 1, :2] - pad[None, :2], axis=1)
+    off = np.nonzero(horiz > tol)[0]
+    c = i0 + (int(off[0]) - 1 if off.size else first - i0)
+    if pos[c, 2] - pad[2] < min_climb:
+        high = np.nonzero(pos[i0 : first + 1, 2] - pad[2] >= min_climb)[0]
+        c = i0 + int(high[0]) if high.size else c
+    return min(max(c, i0 + 1), max(first - 1, i0 + 1))
+
+
+def _preland_index(pos: FloatArray, last: int, after: int, i_land: int, tol: float) -> int:
+    """The sample where the landing descent starts: level flight to above the landing spot
+    (within `tol` of it), then the trajectory's descent down to `LAND_FLARE` above it."""
+    land = pos[i_land]
+    back = np.linalg.norm(pos[last : i_land + 1, :2] - land[None, :2], axis=1)
+    off_b = np.nonzero(back > tol)[0]
+    j = last + (int(off_b[-1]) + 1 if off_b.size else 0)
+    j = min(max(j, after + 1), i_land - 1)
+    # Waypoints follow the descent down to LAND_FLARE above the landing spot; NAV_LAND does
+    # the rest at the firmware's landing speed.
+    low = np.nonzero(pos[j:i_land, 2] <= land[2] + LAND_FLARE)[0]
+    return j + int(low[0]) if low.size else i_land - 1
+
+
+def _descent_nodes(
+    t0: float, preland: FloatArray, land: FloatArray, descent: tuple[float, float, float]
+) -> list[PathNode]:
+    """NAV_LAND's descent from `preland` (left at t0) at the firmware's speeds: fast down to
+    `slow_below` above the ground spot, then at the landing speed."""
+    fast_speed, slow_speed, slow_below = descent
+    drop = max(0.0, float(preland[2] - land[2]))
+    fast = max(0.0, drop - slow_below)
+    t = t0 + fast / fast_speed
+    out: list[PathNode] = []
+    if fast > 0:
+        mid = (land[0], land[1], float(land[2]) + min(drop, slow_below))
+        out.append(PathNode(t, (float(mid[0]), float(mid[1]), mid[2]), NodeKind.DESCENT))
+    t += min(drop, slow_below) / slow_speed
+    out.append(PathNode(t, _vec(land), NodeKind.LAND))
+    return out
+
+
 def reduce_sortie(
     times: FloatArray,
     positions: FloatArray,
     sortie: Sortie,
     tol: float,
     sample_period: float,
-    min_climb: float = 1.0,
-    climb_speed: float = 1.5,
-    descent: tuple[float, float, float] = (1.5, 0.5, 10.0),
+    profile: FirmwareProfile,
     max_speed: float = float("inf"),
 ) -> SortiePath:
     """The kept waypoints of one sortie (see the module docstring for the model).
 
     `times`, `positions`: the drone's dense samples over the whole horizon at `sample_period`;
-    `min_climb`: the lowest take-off the firmware flies (it climbs at least that high);
-    `climb_speed`: its vertical speed during take-off; `descent`: its landing descent (fast
-    speed, landing speed, height above the ground below which it lands at landing speed).
-    The path lands when that descent ends, which may differ from the planned landing.
-    `max_speed`: the fastest the drone may fly to catch up after a slow take-off."""
+    `profile`: the firmware's lowest take-off (it climbs at least that high), its vertical
+    speed during take-off and its landing descent (fast speed, landing speed, height above
+    the ground below which it lands at landing speed). The path lands when that descent
+    ends, which may differ from the planned landing. `max_speed`: the fastest the drone may
+    fly to catch up after a slow take-off."""
     pos = np.asarray(positions, dtype=np.float64)
     i0 = nearest_index(sortie.takeoff, sample_period)
     i_land = nearest_index(sortie.land, sample_period)
@@ -154,30 +199,17 @@ def reduce_sortie(
     land = pos[i_land]
 
     # Take-off: vertical climb while the trajectory stays above the pad.
-    horiz = np.linalg.norm(pos[i0 : first + 1, :2] - pad[None, :2], axis=1)
-    off = np.nonzero(horiz > tol)[0]
-    c = i0 + (int(off[0]) - 1 if off.size else first - i0)
-    if pos[c, 2] - pad[2] < min_climb:
-        high = np.nonzero(pos[i0 : first + 1, 2] - pad[2] >= min_climb)[0]
-        c = i0 + int(high[0]) if high.size else c
-    c = min(max(c, i0 + 1), max(first - 1, i0 + 1))
+    min_climb = profile.min_takeoff_climb
+    c = _climb_index(pos, i0, first, tol, min_climb)
     climb = np.array([pad[0], pad[1], max(pos[c, 2], pad[2] + min_climb)])
-
     # Landing: level flight to above the landing spot, then a vertical descent.
     after = last if holds else c
-    back = np.linalg.norm(pos[last : i_land + 1, :2] - land[None, :2], axis=1)
-    off_b = np.nonzero(back > tol)[0]
-    j = last + (int(off_b[-1]) + 1 if off_b.size else 0)
-    j = min(max(j, after + 1), i_land - 1)
-    # Waypoints follow the descent down to LAND_FLARE above the landing spot; NAV_LAND does
-    # the rest at the firmware's landing speed.
-    low = np.nonzero(pos[j:i_land, 2] <= land[2] + LAND_FLARE)[0]
-    j = j + int(low[0]) if low.size else i_land - 1
+    j = _preland_index(pos, last, after, i_land, tol)
     preland = np.array([land[0], land[1], pos[j, 2]])
 
     nodes: list[PathNode] = [PathNode(float(times[i0]), _vec(pad), NodeKind.PAD)]
     # The autopilot climbs at its own take-off speed, then waits for the planned departure.
-    t_top = float(times[i0]) + float(climb[2] - pad[2]) / climb_speed
+    t_top = float(times[i0]) + float(climb[2] - pad[2]) / profile.takeoff_speed
     wait = max(0.0, float(times[c]) - t_top)
     nodes.append(PathNode(t_top, _vec(climb), NodeKind.TAKEOFF, hold=wait))
     # The first leg starts at the climb top, off the trajectory when the trajectory leaves the
@@ -207,17 +239,7 @@ def reduce_sortie(
     for k, p in _split(times, pos, cur_i, cur_p, j, preland, tol):
         nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
     nodes.append(PathNode(float(times[j]), _vec(preland), NodeKind.PRELAND))
-    # The descent runs at the firmware's speeds: fast down to `slow_below` above the ground
-    # spot, then at the landing speed.
-    fast_speed, slow_speed, slow_below = descent
-    drop = max(0.0, float(preland[2] - land[2]))
-    fast = max(0.0, drop - slow_below)
-    t = float(times[j]) + fast / fast_speed
-    if fast > 0:
-        mid = (land[0], land[1], float(land[2]) + min(drop, slow_below))
-        nodes.append(PathNode(t, (float(mid[0]), float(mid[1]), mid[2]), NodeKind.DESCENT))
-    t += min(drop, slow_below) / slow_speed
-    nodes.append(PathNode(t, _vec(land), NodeKind.LAND))
+    nodes.extend(_descent_nodes(float(times[j]), preland, land, profile.descent))
     return _finish(sortie, nodes, max_speed)
 
 
