@@ -36,7 +36,7 @@ from missionc.emit.autopilot import FleetSamples, SortieBuild
 from missionc.emit.geo import to_geodetic
 from missionc.emit.margins import clause_margins
 from missionc.emit.scene import FRAME, scene, stamp
-from missionc.ir.mission import Box, Mission
+from missionc.ir.mission import Box, Mission, Obstacle
 from missionc.ir.plan import Plan
 from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
@@ -144,82 +144,99 @@ def _phase_at(mission: Mission, plan: Plan, drone: str, t: float) -> tuple[str, 
     return "ground", -1, ""
 
 
-def _messages(
-    mission: Mission,
-    plan: Plan,
-    verdict: Verdict,
-    spec: Spec,
-    fleet: FleetSamples,
-    builds: Mapping[tuple[str, int], SortieBuild],
-) -> list[tuple[int, str, bytes]]:
-    t = fleet.times
-    stride = max(1, samples_per_period(mission.timing.period, mission.timing.sample_period))
-    coarse = np.arange(0, len(t), stride)
-    msgs: list[tuple[int, str, bytes]] = [(0, "/scene", canonical_json(scene(mission, builds)))]
-    names = sorted(fleet.drones)
-    obs = sorted(mission.obstacles, key=lambda o: o.name)
-    obs_lo, obs_hi = _box_arrays([o.box for o in obs])
-    pos_c = {d: fleet.drones[d].pos[coarse] for d in names}
+Message = tuple[int, str, bytes]
+"""(log time in ns, topic, canonical JSON)."""
 
+
+def _nearest_obstacles(
+    obs: list[Obstacle], pos_c: Mapping[str, FloatArray]
+) -> dict[str, tuple[FloatArray, NDArray[np.int64]] | None]:
+    """Per drone, at the coarse samples: the distance to the nearest obstacle and which."""
+    obs_lo, obs_hi = _box_arrays([o.box for o in obs])
     obs_near: dict[str, tuple[FloatArray, NDArray[np.int64]] | None] = {}
-    for d in names:
-        p = pos_c[d]
+    for d, p in pos_c.items():
         if obs:
             outside = np.maximum(obs_lo[None] - p[:, None], p[:, None] - obs_hi[None])  # [K,O,3]
             dist = np.sqrt(np.sum(np.maximum(outside, 0.0) ** 2, axis=2))  # [K, O]
             obs_near[d] = (np.min(dist, axis=1), np.argmin(dist, axis=1))
         else:
             obs_near[d] = None
+    return obs_near
+
+
+def _pair_distances(pos_c: Mapping[str, FloatArray]) -> dict[str, tuple[FloatArray, list[str]]]:
+    """Per drone, at the coarse samples: its distance to every other drone [O, K]."""
+    names = sorted(pos_c)
     pair: dict[str, tuple[FloatArray, list[str]]] = {}
     for d in names:
         others = [o for o in names if o != d]
         if others:
             dists = np.stack([np.linalg.norm(pos_c[d] - pos_c[o], axis=1) for o in others])
             pair[d] = (dists, others)
+    return pair
 
-    for d in names:
-        s = fleet.drones[d]
-        yaw = _yaw(s.vel)
-        topic = f"/drones/{d}/pose"
-        for k in range(len(t)):
-            tn = ns(float(t[k]))
-            msgs.append((tn, topic, pose_bytes(tn, s.pos[k], float(yaw[k]))))
-        lat, lon, alt = to_geodetic(mission.origin, pos_c[d])
-        payload = payload_signal(mission, plan, d, t[coarse])
-        speed = np.linalg.norm(s.vel[coarse], axis=1)
-        for j, k in enumerate(coarse.tolist()):
-            tk = float(t[k])
-            tn = ns(tk)
-            fix = {
-                "timestamp": stamp(tn),
-                "frame_id": FRAME,
-                "latitude": e7_decimal(int(lat[j])),
-                "longitude": e7_decimal(int(lon[j])),
-                "altitude": float(alt[j]),
-                "position_covariance": [0.0] * 9,
-                "position_covariance_type": 0,
-            }
-            msgs.append((tn, f"/drones/{d}/location", canonical_json(fix)))
-            phase, sortie, target = _phase_at(mission, plan, d, tk)
-            near = obs_near[d]
-            pr = pair.get(d)
-            state = {
-                "timestamp": stamp(tn),
-                "drone": d,
-                "phase": phase,
-                "payload": int(payload[j]),
-                "sortie": sortie,
-                "target": target,
-                "speed": float(speed[j]),
-                "nearest_obstacle": obs[int(near[1][j])].name if near else "",
-                "obstacle_distance": float(near[0][j]) if near else None,
-                "nearest_drone": pr[1][int(np.argmin(pr[0][:, j]))] if pr else "",
-                "drone_distance": float(np.min(pr[0][:, j])) if pr else None,
-            }
-            msgs.append((tn, f"/drones/{d}/state", canonical_json(state)))
 
+def _drone_messages(
+    mission: Mission,
+    plan: Plan,
+    d: str,
+    fleet: FleetSamples,
+    coarse: NDArray[np.int64],
+    obs: list[Obstacle],
+    near: tuple[FloatArray, NDArray[np.int64]] | None,
+    pr: tuple[FloatArray, list[str]] | None,
+) -> list[Message]:
+    """One drone's pose at every sample, its location and state at the coarse ones."""
+    t = fleet.times
+    s = fleet.drones[d]
+    yaw = _yaw(s.vel)
+    topic = f"/drones/{d}/pose"
+    msgs: list[Message] = []
+    for k in range(len(t)):
+        tn = ns(float(t[k]))
+        msgs.append((tn, topic, pose_bytes(tn, s.pos[k], float(yaw[k]))))
+    lat, lon, alt = to_geodetic(mission.origin, s.pos[coarse])
+    payload = payload_signal(mission, plan, d, t[coarse])
+    speed = np.linalg.norm(s.vel[coarse], axis=1)
+    for j, k in enumerate(coarse.tolist()):
+        tk = float(t[k])
+        tn = ns(tk)
+        fix = {
+            "timestamp": stamp(tn),
+            "frame_id": FRAME,
+            "latitude": e7_decimal(int(lat[j])),
+            "longitude": e7_decimal(int(lon[j])),
+            "altitude": float(alt[j]),
+            "position_covariance": [0.0] * 9,
+            "position_covariance_type": 0,
+        }
+        msgs.append((tn, f"/drones/{d}/location", canonical_json(fix)))
+        phase, sortie, target = _phase_at(mission, plan, d, tk)
+        state = {
+            "timestamp": stamp(tn),
+            "drone": d,
+            "phase": phase,
+            "payload": int(payload[j]),
+            "sortie": sortie,
+            "target": target,
+            "speed": float(speed[j]),
+            "nearest_obstacle": obs[int(near[1][j])].name if near else "",
+            "obstacle_distance": float(near[0][j]) if near else None,
+            "nearest_drone": pr[1][int(np.argmin(pr[0][:, j]))] if pr else "",
+            "drone_distance": float(np.min(pr[0][:, j])) if pr else None,
+        }
+        msgs.append((tn, f"/drones/{d}/state", canonical_json(state)))
+    return msgs
+
+
+def _robustness_messages(
+    spec: Spec, mission: Mission, plan: Plan, fleet: FleetSamples, coarse: NDArray[np.int64]
+) -> list[Message]:
+    """The clauses' margins at the coarse samples, per clause, per kind and their minimum."""
+    t = fleet.times
     margins = clause_margins(spec, mission, plan, fleet, coarse.astype(np.int64))
     kinds = sorted({m.kind for m in margins})
+    msgs: list[Message] = []
     for j, k in enumerate(coarse.tolist()):
         tn = ns(float(t[k]))
         values = {m.field: _finite(float(m.values[j])) for m in margins}
@@ -234,6 +251,29 @@ def _messages(
             "margin": _min_finite([float(m.values[j]) for m in margins]),
         }
         msgs.append((tn, "/robustness", canonical_json(rob)))
+    return msgs
+
+
+def _messages(
+    mission: Mission,
+    plan: Plan,
+    verdict: Verdict,
+    spec: Spec,
+    fleet: FleetSamples,
+    builds: Mapping[tuple[str, int], SortieBuild],
+) -> list[Message]:
+    t = fleet.times
+    stride = max(1, samples_per_period(mission.timing.period, mission.timing.sample_period))
+    coarse = np.arange(0, len(t), stride)
+    msgs: list[Message] = [(0, "/scene", canonical_json(scene(mission, builds)))]
+    names = sorted(fleet.drones)
+    obs = sorted(mission.obstacles, key=lambda o: o.name)
+    pos_c = {d: fleet.drones[d].pos[coarse] for d in names}
+    obs_near = _nearest_obstacles(obs, pos_c)
+    pair = _pair_distances(pos_c)
+    for d in names:
+        msgs.extend(_drone_messages(mission, plan, d, fleet, coarse, obs, obs_near[d], pair.get(d)))
+    msgs.extend(_robustness_messages(spec, mission, plan, fleet, coarse))
     msgs.extend(_events(mission, plan, verdict))
     return msgs
 
