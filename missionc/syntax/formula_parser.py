@@ -337,20 +337,32 @@ def check_formula(
     """Diagnostics of one parsed formula: MC201 unknown drone/region, MC211 type errors,
     MC208 an interval with lo < 0 or lo > hi, or that reaches past the horizon when the
     formula is evaluated at t = 0 (nested intervals add up)."""
-    out: list[Diagnostic] = []
-    drone_set, region_set = set(drones), set(regions)
+    checker = _FormulaChecker(drones, regions, horizon)
+    checker.walk(f, 0.0)
+    return checker.out
 
-    def drone_name(name: str, span: Span) -> None:
-        if name not in drone_set:
-            out.append(
-                Diagnostic("MC201", f"unknown drone `{name}`", span, did_you_mean(name, drones))
+
+class _FormulaChecker:
+    """`check_formula`'s walk: the names it knows and the diagnostics found so far."""
+
+    def __init__(self, drones: Collection[str], regions: Collection[str], horizon: float):
+        self.drones, self.regions, self.horizon = drones, regions, horizon
+        self.drone_set, self.region_set = set(drones), set(regions)
+        self.out: list[Diagnostic] = []
+
+    def drone_name(self, name: str, span: Span) -> None:
+        if name not in self.drone_set:
+            self.out.append(
+                Diagnostic(
+                    "MC201", f"unknown drone `{name}`", span, did_you_mean(name, self.drones)
+                )
             )
 
-    def check_expr(e: Expr) -> None:
+    def check_expr(self, e: Expr) -> None:
         for s in _signals(e):
             if len(s.drones) != s.kind.arity:
                 want = "one drone" if s.kind.arity == 1 else "two drones"
-                out.append(
+                self.out.append(
                     Diagnostic(
                         "MC211",
                         f"`{s.kind.value}` takes {want}, got {len(s.drones)}",
@@ -360,9 +372,9 @@ def check_formula(
                 )
                 continue
             for d in s.drones:
-                drone_name(d, s.span)
+                self.drone_name(d, s.span)
             if s.kind is SignalKind.DIST and s.drones[0] == s.drones[1]:
-                out.append(
+                self.out.append(
                     Diagnostic(
                         "MC211",
                         f"`dist({s.drones[0]}, {s.drones[1]})` is the distance of a drone "
@@ -372,13 +384,13 @@ def check_formula(
                     )
                 )
 
-    def check_compare(c: Compare) -> None:
-        check_expr(c.left)
-        check_expr(c.right)
+    def check_compare(self, c: Compare) -> None:
+        self.check_expr(c.left)
+        self.check_expr(c.right)
         sigs = [*_signals(c.left), *_signals(c.right)]
         payload = [s for s in sigs if s.kind is SignalKind.PAYLOAD]
         if payload and (len(payload) != 1 or len(sigs) != 1 or not _affine_one(c)):
-            out.append(
+            self.out.append(
                 Diagnostic(
                     "MC211",
                     "`payload` is a count of diverters: compare one payload with a number",
@@ -387,55 +399,62 @@ def check_formula(
                 )
             )
 
-    def walk(g: Formula, offset: float) -> None:
+    def check_region(self, g: InRegion) -> None:
+        self.drone_name(g.drone, g.drone_span)
+        if g.region not in self.region_set:
+            self.out.append(
+                Diagnostic(
+                    "MC201",
+                    f"unknown region `{g.region}`",
+                    g.region_span,
+                    did_you_mean(g.region, self.regions),
+                )
+            )
+
+    def interval_end(self, itv: TimeInterval, offset: float) -> float | None:
+        """Where the interval reads the signal until, or None (MC208) when it is empty,
+        starts before 0 or reaches past the horizon."""
+        if itv.lo < 0 or itv.lo > itv.hi:
+            self.out.append(
+                Diagnostic(
+                    "MC208",
+                    f"interval [{_num(itv.lo)}, {_num(itv.hi)}] is empty or starts before 0",
+                    itv.span,
+                    "write [a, b] with 0 <= a <= b",
+                )
+            )
+            return None
+        end = offset + itv.hi
+        if end > self.horizon + 1e-9:
+            nested = f" (nested at +{_num(offset)} s)" if offset > 0 else ""
+            self.out.append(
+                Diagnostic(
+                    "MC208",
+                    f"interval [{_num(itv.lo)}, {_num(itv.hi)}]{nested} reads the signal "
+                    f"until t = {_num(end)} s, after the horizon T = {_num(self.horizon)} s",
+                    itv.span,
+                    "shorten the interval, e.g. `[0, T - 10]` inside a 10 s operator",
+                )
+            )
+            return None
+        return end
+
+    def walk(self, g: Formula, offset: float) -> None:
         if isinstance(g, Compare):
-            check_compare(g)
+            self.check_compare(g)
             return
         if isinstance(g, InRegion):
-            drone_name(g.drone, g.drone_span)
-            if g.region not in region_set:
-                out.append(
-                    Diagnostic(
-                        "MC201",
-                        f"unknown region `{g.region}`",
-                        g.region_span,
-                        did_you_mean(g.region, regions),
-                    )
-                )
+            self.check_region(g)
             return
         if isinstance(g, Always | Eventually | Until):
-            itv = g.interval
-            if itv.lo < 0 or itv.lo > itv.hi:
-                out.append(
-                    Diagnostic(
-                        "MC208",
-                        f"interval [{_num(itv.lo)}, {_num(itv.hi)}] is empty or starts before 0",
-                        itv.span,
-                        "write [a, b] with 0 <= a <= b",
-                    )
-                )
-                return
-            end = offset + itv.hi
-            if end > horizon + 1e-9:
-                nested = f" (nested at +{_num(offset)} s)" if offset > 0 else ""
-                out.append(
-                    Diagnostic(
-                        "MC208",
-                        f"interval [{_num(itv.lo)}, {_num(itv.hi)}]{nested} reads the signal "
-                        f"until t = {_num(end)} s, after the horizon T = {_num(horizon)} s",
-                        itv.span,
-                        "shorten the interval, e.g. `[0, T - 10]` inside a 10 s operator",
-                    )
-                )
+            end = self.interval_end(g.interval, offset)
+            if end is None:
                 return
             for c in children(g):
-                walk(c, end)
+                self.walk(c, end)
             return
         for c in children(g):
-            walk(c, offset)
-
-    walk(f, 0.0)
-    return out
+            self.walk(c, offset)
 
 
 def _affine_one(c: Compare) -> bool:
