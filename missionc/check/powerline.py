@@ -106,8 +106,8 @@ def _rbox(b: Box) -> Box:
     return Box((_r(b.lo[0]), _r(b.lo[1]), _r(b.lo[2])), (_r(b.hi[0]), _r(b.hi[1]), _r(b.hi[2])))
 
 
-def generate(spec: LineSpec) -> GeneratedLine:
-    """Generate targets and obstacles of a power line (see the module docstring)."""
+def _spans(spec: LineSpec) -> list[SpanGeometry]:
+    """The span between each pair of consecutive towers and how many diverters fit it."""
     towers = spec.towers
     spans: list[SpanGeometry] = []
     for k in range(len(towers) - 1):
@@ -118,9 +118,13 @@ def generate(spec: LineSpec) -> GeneratedLine:
         along = max(a.footprint[0], b.footprint[0])
         usable, n = targets_per_span(length, along, spec.keep_clear, spec.spacing)
         spans.append(SpanGeometry(k + 1, k, k + 1, length, u, usable, n))
+    return spans
 
+
+def _tower_obstacles(spec: LineSpec, spans: list[SpanGeometry]) -> list[Obstacle]:
+    """Each tower's box, turned along the line (the mean of its spans' directions)."""
     obstacles: list[Obstacle] = []
-    for i, t in enumerate(towers):
+    for i, t in enumerate(spec.towers):
         dirs = [s.direction for s in spans if i in (s.a, s.b)]
         ux = sum(d[0] for d in dirs)
         uy = sum(d[1] for d in dirs)
@@ -130,10 +134,74 @@ def generate(spec: LineSpec) -> GeneratedLine:
         box = _rotated_box(center, t.footprint[0], t.footprint[1], t.height, u, spec.clearance)
         box = Box((box.lo[0], box.lo[1], max(t.base[2], box.lo[2])), box.hi)
         obstacles.append(Obstacle(t.name, _rbox(box), ObstacleKind.TOWER, t.span))
+    return obstacles
 
+
+def _wire_obstacles(
+    spec: LineSpec, sg: SpanGeometry, w: WireSpec, pa: Vec3, pb: Vec3
+) -> list[Obstacle]:
+    """Wire obstacles: bounding boxes of pieces of wire, inflated by the clearance."""
+    out: list[Obstacle] = []
+    piece = min(spec.wire_piece, spec.spacing)
+    n_pieces = max(1, math.ceil(sg.length / piece))
+    for j in range(n_pieces):
+        s0, s1 = j / n_pieces, (j + 1) / n_pieces
+        ends = [_wire_point(pa, pb, w.sag, s) for s in (s0, s1)]
+        if s0 < 0.5 < s1:
+            ends.append(_wire_point(pa, pb, w.sag, 0.5))
+        lo = tuple(min(p[i] for p in ends) - spec.clearance for i in range(3))
+        hi = tuple(max(p[i] for p in ends) + spec.clearance for i in range(3))
+        out.append(
+            Obstacle(
+                f"s{sg.index:02d}_{w.name}_w{j + 1:02d}",
+                _rbox(Box((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))),
+                ObstacleKind.WIRE,
+                w.span,
+            )
+        )
+    return out
+
+
+def _span_targets(
+    spec: LineSpec, sg: SpanGeometry, w: WireSpec, pa: Vec3, pb: Vec3, first_index: int
+) -> list[Target]:
+    """The hold boxes of the diverters on one wire of one span, evenly spaced and centred
+    between the keep-clear zones; `first_index` is the first one's rank along the line."""
+    ta, tb = spec.towers[sg.a], spec.towers[sg.b]
+    u = sg.direction
+    left = (-u[1], u[0])
+    along = max(ta.footprint[0], tb.footprint[0])
+    d0 = along / 2 + spec.keep_clear
+    first = d0 + (sg.usable - (sg.n_targets - 1) * spec.spacing) / 2
+    out: list[Target] = []
+    for j in range(sg.n_targets):
+        s = (first + j * spec.spacing) / sg.length
+        wp = _wire_point(pa, pb, w.sag, s)
+        c = (
+            wp[0] + spec.hold_lateral * left[0],
+            wp[1] + spec.hold_lateral * left[1],
+            wp[2] + spec.hold_above,
+        )
+        box = _rotated_box(c, spec.hold_size[0], spec.hold_size[1], spec.hold_size[2], u)
+        out.append(
+            Target(
+                f"s{sg.index:02d}_{w.name}_{j + 1:02d}",
+                _rbox(box),
+                w.span,
+                (_r(wp[0]), _r(wp[1]), _r(wp[2])),
+                first_index + j,
+            )
+        )
+    return out
+
+
+def generate(spec: LineSpec) -> GeneratedLine:
+    """Generate targets and obstacles of a power line (see the module docstring)."""
+    towers = spec.towers
+    spans = _spans(spec)
+    obstacles = _tower_obstacles(spec, spans)
     targets: list[Target] = []
     wires: list[Wire] = []
-    line_index = 0
     for sg in spans:
         ta, tb = towers[sg.a], towers[sg.b]
         u = sg.direction
@@ -156,48 +224,9 @@ def generate(spec: LineSpec) -> GeneratedLine:
                     f"s{sg.index:02d}_{w.name}", tuple((_r(p[0]), _r(p[1]), _r(p[2])) for p in pts)
                 )
             )
-            # Wire obstacles: bounding boxes of pieces of wire, inflated by the clearance.
-            piece = min(spec.wire_piece, spec.spacing)
-            n_pieces = max(1, math.ceil(sg.length / piece))
-            for j in range(n_pieces):
-                s0, s1 = j / n_pieces, (j + 1) / n_pieces
-                ends = [_wire_point(pa, pb, w.sag, s) for s in (s0, s1)]
-                if s0 < 0.5 < s1:
-                    ends.append(_wire_point(pa, pb, w.sag, 0.5))
-                lo = tuple(min(p[i] for p in ends) - spec.clearance for i in range(3))
-                hi = tuple(max(p[i] for p in ends) + spec.clearance for i in range(3))
-                obstacles.append(
-                    Obstacle(
-                        f"s{sg.index:02d}_{w.name}_w{j + 1:02d}",
-                        _rbox(Box((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2]))),
-                        ObstacleKind.WIRE,
-                        w.span,
-                    )
-                )
-            if sg.n_targets == 0:
-                continue
-            along = max(ta.footprint[0], tb.footprint[0])
-            d0 = along / 2 + spec.keep_clear
-            first = d0 + (sg.usable - (sg.n_targets - 1) * spec.spacing) / 2
-            for j in range(sg.n_targets):
-                s = (first + j * spec.spacing) / sg.length
-                wp = _wire_point(pa, pb, w.sag, s)
-                c = (
-                    wp[0] + spec.hold_lateral * left[0],
-                    wp[1] + spec.hold_lateral * left[1],
-                    wp[2] + spec.hold_above,
-                )
-                box = _rotated_box(c, spec.hold_size[0], spec.hold_size[1], spec.hold_size[2], u)
-                targets.append(
-                    Target(
-                        f"s{sg.index:02d}_{w.name}_{j + 1:02d}",
-                        _rbox(box),
-                        w.span,
-                        (_r(wp[0]), _r(wp[1]), _r(wp[2])),
-                        line_index,
-                    )
-                )
-                line_index += 1
+            obstacles.extend(_wire_obstacles(spec, sg, w, pa, pb))
+            if sg.n_targets:
+                targets.extend(_span_targets(spec, sg, w, pa, pb, len(targets)))
     return GeneratedLine(
         tuple(targets), tuple(obstacles), PowerLine(towers, tuple(wires)), tuple(spans)
     )
