@@ -37,7 +37,7 @@ from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.requirements import add_requirement_rows
 from missionc.trajectory.terms import Terms, face_margins
 from missionc.vehicle.autopilot_path import autopilot_margin
-from missionc.vehicle.primitives import ENERGY_GAIN, VELOCITY_GAIN
+from missionc.vehicle.primitives import ENERGY_GAIN, VELOCITY_GAIN, delta_bound
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -150,7 +150,7 @@ def _dynamics_rows(d: _DroneRows, a_max: FloatArray, ks: IntArray) -> None:
         cols = np.stack([vk, vk1, pk, pk1], axis=1)
         vals = np.tile([1.0, -1.0 + VELOCITY_GAIN, -gain, gain], (ks.size, 1))
         d.rows.add(cols, vals, 0.0, 0.0, f"dynamics of `{d.name}`")
-        bound = a_max[j] * T * T * math.sqrt(3.0) / 5.0
+        bound = float(delta_bound(a_max[j], T))
         d.rows.add(
             np.stack([pk, pk1, vk1], axis=1),
             np.tile([1.0, -1.0, -T], (ks.size, 1)),

@@ -30,6 +30,8 @@ VELOCITY_GAIN = 15.0 / 8.0
 """v_k = v_{k−1} + VELOCITY_GAIN · δ / T."""
 PEAK_ACCEL_GAIN = 5.0 / math.sqrt(3.0)
 """max |a| on a segment = PEAK_ACCEL_GAIN · |δ| / T²."""
+PEAK_ACCEL_AT = 1.0 - 1.0 / math.sqrt(3.0)
+"""s = t/T where |a| peaks on a segment."""
 ENERGY_GAIN = 30.0 / 7.0
 """∫ a² dt over a segment = ENERGY_GAIN · δ² / T³ (per axis)."""
 
@@ -89,6 +91,11 @@ def sample(
         period,
         sample_period,
     )
+
+
+def delta_bound(a_max: FloatArray | float, period: float) -> FloatArray | float:
+    """Largest |δ| on a segment whose peak |a| stays within a_max: a_max·T²·√3/5."""
+    return a_max * period * period * math.sqrt(3.0) / 5.0
 
 
 def peak_acceleration(positions: FloatArray, velocities: FloatArray, period: float) -> FloatArray:

@@ -11,8 +11,6 @@ velocity of the primitive, which must equal the next stored waypoint velocity).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -20,7 +18,7 @@ from missionc.diagnostics import Diagnostic
 from missionc.ir.mission import Mission
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
 from missionc.ir.verdict import LimitCheck
-from missionc.vehicle.primitives import PEAK_ACCEL_GAIN, VELOCITY_GAIN, delta
+from missionc.vehicle.primitives import PEAK_ACCEL_AT, PEAK_ACCEL_GAIN, VELOCITY_GAIN, delta
 
 FloatArray = NDArray[np.float64]
 
@@ -66,13 +64,12 @@ def drone_limits(
     a_peak = PEAK_ACCEL_GAIN * np.abs(d) / period**2
     v_both = np.stack([np.abs(v[:-1]), np.abs(v_end)], axis=0)  # [2, N, 3]
     v_peak = v_both.max(axis=0)
-    s_peak = 1.0 - 1.0 / math.sqrt(3.0)
     for j, ax in enumerate(AXES):
         kv = int(np.argmax(v_peak[:, j]))
         at_end = bool(v_both[1, kv, j] >= v_both[0, kv, j])
         tv = (kv + (1 if at_end else 0)) * period
         ka = int(np.argmax(a_peak[:, j]))
-        ta = (ka + s_peak) * period
+        ta = (ka + PEAK_ACCEL_AT) * period
         cv = LimitCheck(drone.name, f"velocity_{ax}", float(v_peak[kv, j]), drone.v_max[j], tv)
         cacc = LimitCheck(
             drone.name, f"acceleration_{ax}", float(a_peak[ka, j]), drone.a_max[j], ta
