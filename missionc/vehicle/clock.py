@@ -4,8 +4,8 @@ indices (every sample period T_s).
 Input: times and the mission's `Timing` (or its two periods). Output: integer indices. Every
 rounding of a time to periods or samples is written here once, with its tolerance: plan
 times are exact multiples of T (`periods_in` refuses any other), durations round up to whole
-periods (`periods`), STL intervals cover the samples inside them (`sample_span`), and a
-dense time is its nearest sample (`nearest_index`).
+periods (`periods`) and elapsed times down (`periods_down`), STL intervals cover the samples
+inside them (`sample_span`), and a dense time is its nearest sample (`nearest_index`).
 """
 
 from __future__ import annotations
@@ -59,6 +59,11 @@ def periods(seconds: FloatArray | float, period: float) -> NDArray[np.int64]:
     return np.ceil(np.asarray(seconds, dtype=np.float64) / period - ROUND_TOLERANCE).astype(
         np.int64
     )
+
+
+def periods_down(seconds: float, period: float) -> int:
+    """Whole periods elapsed at `seconds` (rounded down, a hair of tolerance)."""
+    return math.floor(seconds / period + ROUND_TOLERANCE)
 
 
 def sample_span(lo: float, hi: float, sample_period: float) -> tuple[int, int]:
