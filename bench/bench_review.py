@@ -19,11 +19,11 @@ from pathlib import Path
 
 from bench.bench_emit import scenario
 from missionc import api
+from missionc.check.mission_file import load_mission
 from missionc.emit import emit_artefacts
 from missionc.review.build_data import read_build
 from missionc.review.diff import diff_builds
 from missionc.review.views import build_views
-from missionc.syntax.load import load_mission
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"

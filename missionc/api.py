@@ -20,14 +20,15 @@ from typing import TYPE_CHECKING
 import click
 
 from missionc import __version__
+from missionc.check.mission_file import load_mission
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.dump import dump_ir
 from missionc.ir.mission import Mission
+from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
 from missionc.output import differences, write_atomically
 from missionc.pipeline import BuildContext, BuildOptions, BuildState, run
 from missionc.summary import summarise
-from missionc.syntax.load import load_mission
 
 if TYPE_CHECKING:
     from missionc.replan.contingency import ContingencyMode
@@ -63,19 +64,23 @@ def emit_ir(mission: Mission, kind: str) -> str:
     if kind == "mission":
         return dump_ir(mission).decode("utf-8")
     if kind == "stl":
-        from missionc.stl.format import format_spec, spec_to_json
         from missionc.stl.lower import lower
 
-        spec = lower(mission)
-        from missionc.emit.canonical import canonical_json
-
-        text = format_spec(spec)
-        return (
-            text
-            + ("\n" if not text.endswith("\n") else "")
-            + canonical_json(spec_to_json(spec), indent=2).decode("utf-8")
-        )
+        return spec_text(lower(mission))
     raise ValueError(f"IR `{kind}` needs a build")
+
+
+def spec_text(spec: Spec) -> str:
+    """The STL spec as text (`missionc.stl.format`) followed by its canonical JSON."""
+    from missionc.canonical import canonical_json
+    from missionc.stl.format import format_spec, spec_to_json
+
+    text = format_spec(spec)
+    return (
+        text
+        + ("\n" if not text.endswith("\n") else "")
+        + canonical_json(spec_to_json(spec), indent=2).decode("utf-8")
+    )
 
 
 @dataclass(frozen=True)
@@ -146,11 +151,13 @@ def _ir_files(state: BuildState, kinds: Sequence[str]) -> dict[str, bytes]:
     for kind in kinds:
         if kind == "mission" and state.mission is not None:
             out["ir/mission.json"] = dump_ir(state.mission)
-        elif kind == "stl" and state.mission is not None:
+        elif kind == "stl" and state.spec is not None:
+            out["ir/stl.txt"] = spec_text(state.spec).encode("utf-8")
+        elif kind == "stl" and state.mission is not None:  # stopped before the lower stage
             out["ir/stl.txt"] = emit_ir(state.mission, "stl").encode("utf-8")
         elif kind == "plan" and state.plan is not None:
             from missionc.assign import plan_to_json
-            from missionc.emit.canonical import canonical_json
+            from missionc.canonical import canonical_json
 
             out["ir/plan.json"] = canonical_json(plan_to_json(state.plan), indent=2)
         elif kind == "trajectory" and state.trajectory is not None:
@@ -172,7 +179,7 @@ def _review_views(files: dict[str, bytes], ctx: BuildContext) -> dict[str, bytes
 def plan_json(path: str | Path, options: BuildOptions) -> str:
     """Load and assign one mission; the Plan IR as canonical JSON text."""
     from missionc.assign import plan_to_json
-    from missionc.emit.canonical import canonical_json
+    from missionc.canonical import canonical_json
 
     ctx = BuildContext(dataclasses.replace(options, stop_after="assign"))
     state = run(path, ctx)

@@ -21,23 +21,15 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+# The clock's and the vehicle's leg-time estimate, named here for the assignment's modules.
+from missionc.vehicle.clock import periods as periods
+from missionc.vehicle.legtime import axis_time as axis_time
+
 FloatArray = NDArray[np.float64]
 
 DETOUR_MARGIN = 0.1
 """Default metres kept between a detour and the obstacle box it goes over (the boxes of
 towers and wires already include their clearance)."""
-
-_C = (math.sqrt(3.0) - 1.0) / (2.0 * math.sqrt(3.0))
-_ACC_FACTOR = 60.0 * _C * (2.0 * _C * _C - 3.0 * _C + 1.0)
-
-
-def axis_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatArray:
-    """Seconds to move |delta| (…, 3) per axis, maximum over the axes (METHOD.md estimate):
-    t = max(15/8 |Δ| / v_max, sqrt(60 c (2c² − 3c + 1) |Δ| / a_max))."""
-    d = np.abs(delta)
-    t = np.maximum(15.0 / 8.0 * d / v_max, np.sqrt(_ACC_FACTOR * d / a_max))
-    return np.asarray(t.max(axis=-1), dtype=np.float64)
-
 
 STEP_DV = 15.0 / 8.0 * math.sqrt(3.0) / 5.0
 """Largest velocity change per period of the trajectory's primitives, in units of a_max·T
@@ -54,11 +46,6 @@ def fastest_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> Flo
     with np.errstate(invalid="ignore"):
         t = np.where(cruise, d / v_max + v_max / acc, 2.0 * np.sqrt(d / acc))
     return np.asarray(t.max(axis=-1), dtype=np.float64)
-
-
-def periods(seconds: FloatArray | float, period: float) -> NDArray[np.int64]:
-    """Seconds rounded up to whole periods (a hair of tolerance against float noise)."""
-    return np.ceil(np.asarray(seconds, dtype=np.float64) / period - 1e-9).astype(np.int64)
 
 
 def segments_hit(p: FloatArray, q: FloatArray, lo: FloatArray, hi: FloatArray) -> NDArray[np.bool_]:

@@ -16,13 +16,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic
-from missionc.emit.firmware import profile_for, validate_items
+from missionc.emit.item_check import validate_items
 from missionc.emit.sortie_items import SortieMission, build_sortie, file_items, sortie_start
 from missionc.emit.waypoints import cruise_window, deviation, path_positions, reduce_sortie
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
-from missionc.trajectory.primitives import sample
+from missionc.vehicle.firmware import profile_for
+from missionc.vehicle.primitives import sample
 from missionc.verify.safety import check_safety
 
 FloatArray = NDArray[np.float64]
@@ -106,9 +107,7 @@ def build_sorties(
                 sortie,
                 tol,
                 mission.timing.sample_period,
-                profile.min_takeoff_climb,
-                profile.takeoff_speed,
-                profile.descent,
+                profile,
                 CATCH_UP * float(np.linalg.norm(mission.drone(dp.drone).v_max)),
             )
             start = sortie_start(mission, sortie, previous)

@@ -1,4 +1,4 @@
-"""Mission IR: the resolved, checked mission. Output of `missionc.check`, input of every
+"""Mission IR: the resolved, checked mission. Output of `missionc.check.resolve`, input of every
 later stage. All quantities are SI (m, s, m/s, m/s²) in the local east-north-up frame whose
 origin is `Mission.origin`.
 """
@@ -149,10 +149,6 @@ class Timing:
             raise ValueError("horizon and periods must be positive")
         if min(self.t_install, self.t_refill) < 0:
             raise ValueError("dwell times must not be negative")
-
-    @property
-    def samples_per_period(self) -> int:
-        return round(self.period / self.sample_period)
 
 
 @dataclass(frozen=True, slots=True)

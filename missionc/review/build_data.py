@@ -1,11 +1,12 @@
 """A build read back from its data files.
 
 Input: the files of a build (see `build_files`). Output: `BuildData`: the manifest as
-parsed JSON, the Plan IR and the Trajectory IR from `state/` (read by `missionc.ir.load`, so
-exactly what the build had in memory), the scene of the line from the `/scene` message of
-`trajectory.mcap`, the events it replans or was replanned for, and the dense flight of every
-drone sampled by the project's motion primitives. Nothing is solved again. A folder that is
-not a build raises `MissionError` (MC607) naming what is missing or broken.
+parsed JSON, the Plan IR and the Trajectory IR from `state/` (read by
+`missionc.statefiles.read`, so exactly what the build had in memory), the scene of the line
+from the `/scene` message of `trajectory.mcap`, the events it replans or was replanned for,
+and the dense flight of every drone sampled by the project's motion primitives. Nothing is
+solved again. A folder that is not a build raises `MissionError` (MC607) naming what is
+missing or broken.
 """
 
 from __future__ import annotations
@@ -21,11 +22,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.ir.load import plan_from_data, trajectory_from_data
 from missionc.ir.plan import Plan
-from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
 from missionc.ir.trajectory import Trajectory
 from missionc.review.build_files import SubFiles, sub_builds
+from missionc.statefiles.read import plan_from_data, trajectory_from_data
+from missionc.statefiles.write import STATE_PLAN, STATE_TRAJECTORY
 
 FloatArray = NDArray[np.float64]
 
@@ -175,7 +176,7 @@ class BuildData:
     def flights(self) -> tuple[FloatArray, dict[str, FloatArray]]:
         """Times [K] and, per drone, positions [K, 3] every T_s, sampled by the primitives
         the build used (so between waypoints too)."""
-        from missionc.trajectory.primitives import sample_arrays
+        from missionc.vehicle.primitives import sample_arrays
 
         times = np.zeros(1)
         out: dict[str, FloatArray] = {}

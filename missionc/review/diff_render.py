@@ -11,7 +11,7 @@ import dataclasses
 import math
 from collections.abc import Callable
 
-from missionc.emit.canonical import canonical_json
+from missionc.canonical import canonical_json
 from missionc.review.diff import BuildDiff, ClauseDiff, FileDiff, SortieShift
 
 FORMATS = ("human", "markdown", "json")

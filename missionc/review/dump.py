@@ -15,7 +15,7 @@ import json
 from collections.abc import Iterator
 from decimal import Decimal
 
-from missionc.emit.canonical import canonical_json
+from missionc.canonical import canonical_json
 
 
 def log_time(ns: int) -> str:

@@ -31,7 +31,7 @@ class WplItem:
     @property
     def label(self) -> str:
         """The row as a person reads it: command name, parameters, coordinates."""
-        from missionc.emit.items import Cmd  # (the emit package is heavy to import)
+        from missionc.vehicle.mavlink import Cmd
 
         try:
             name = Cmd(self.command).name

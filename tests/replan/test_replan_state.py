@@ -17,10 +17,14 @@ from replan_cases import built
 
 from missionc import __version__, api
 from missionc.diagnostics import MissionError
-from missionc.ir.load import plan_from_data, trajectory_from_data
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
-from missionc.ir.state import (
+from missionc.ir.trajectory import SolverReport, Trajectory
+from missionc.replan import parse_event, replan_files, replan_folder
+from missionc.replan.build import load_build, read_build
+from missionc.review.views import review_files
+from missionc.statefiles.read import plan_from_data, trajectory_from_data
+from missionc.statefiles.write import (
     STATE_PLAN,
     STATE_TRAJECTORY,
     exact_json,
@@ -29,10 +33,6 @@ from missionc.ir.state import (
     trajectory_data,
     trajectory_state,
 )
-from missionc.ir.trajectory import SolverReport, Trajectory
-from missionc.replan import parse_event, replan_files, replan_folder
-from missionc.replan.build import load_build, read_build
-from missionc.review.views import review_files
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -68,7 +68,7 @@ def test_round_trip_is_exact_on_the_mockup() -> None:
 
 def test_round_trip_is_exact_on_line_1span() -> None:
     from missionc.assign import assign
-    from missionc.syntax.load import load_mission
+    from missionc.check.mission_file import load_mission
     from missionc.trajectory import optimise
 
     m = load_mission(ROOT / "fixtures" / "line_1span.yaml")

@@ -13,7 +13,7 @@ from missionc.diagnostics import MissionError
 from missionc.ir.mission import Formulation
 from missionc.ir.plan import Visit
 from missionc.trajectory import TrajectorySettings, optimise, optimise_logged
-from missionc.trajectory.primitives import VELOCITY_GAIN, delta
+from missionc.vehicle.primitives import VELOCITY_GAIN, delta
 from missionc.verify import verify
 
 
@@ -64,7 +64,7 @@ def test_energy_weight_lowers_energy(solved) -> None:  # type: ignore[no-untyped
     m, plan, t0, _ = solved
     assert m.objective.energy_weight == 0.0
     m1 = dataclasses.replace(m, objective=dataclasses.replace(m.objective, energy_weight=0.1))
-    from missionc.trajectory.primitives import energy
+    from missionc.vehicle.primitives import energy
 
     def total(traj):  # type: ignore[no-untyped-def]
         return sum(
@@ -106,7 +106,7 @@ def test_smooth_formulation_verifies() -> None:
 def test_binding_requirement_is_carried() -> None:
     from missionc.ir.mission import Requirement
     from missionc.ir.span import NO_SPAN
-    from missionc.syntax.formula import parse_formula
+    from missionc.syntax.formula_parser import parse_formula
 
     m, plan = _plan()
     text = "always[0, T] (z(d1) <= 3.15)"  # the target box of d1 reaches 3.3

@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.ir.trajectory import DroneTrajectory
+from missionc.vehicle.clock import samples_per_period
 
 FloatArray = NDArray[np.float64]
 
@@ -29,6 +30,8 @@ VELOCITY_GAIN = 15.0 / 8.0
 """v_k = v_{k−1} + VELOCITY_GAIN · δ / T."""
 PEAK_ACCEL_GAIN = 5.0 / math.sqrt(3.0)
 """max |a| on a segment = PEAK_ACCEL_GAIN · |δ| / T²."""
+PEAK_ACCEL_AT = 1.0 - 1.0 / math.sqrt(3.0)
+"""s = t/T where |a| peaks on a segment."""
 ENERGY_GAIN = 30.0 / 7.0
 """∫ a² dt over a segment = ENERGY_GAIN · δ² / T³ (per axis)."""
 
@@ -51,13 +54,6 @@ def shape_acceleration(s: FloatArray) -> FloatArray:
 def delta(positions: FloatArray, velocities: FloatArray, period: float) -> FloatArray:
     """δ per segment: positions, velocities [N+1, 3] → [N, 3]."""
     return positions[1:] - positions[:-1] - period * velocities[:-1]
-
-
-def samples_per_period(period: float, sample_period: float) -> int:
-    n = round(period / sample_period)
-    if n < 1 or abs(n * sample_period - period) > 1e-9 * max(1.0, period):
-        raise ValueError(f"period {period} is not a multiple of the sample period {sample_period}")
-    return n
 
 
 def sample_arrays(
@@ -95,6 +91,11 @@ def sample(
         period,
         sample_period,
     )
+
+
+def delta_bound(a_max: FloatArray | float, period: float) -> FloatArray | float:
+    """Largest |δ| on a segment whose peak |a| stays within a_max: a_max·T²·√3/5."""
+    return a_max * period * period * math.sqrt(3.0) / 5.0
 
 
 def peak_acceleration(positions: FloatArray, velocities: FloatArray, period: float) -> FloatArray:
