@@ -14,15 +14,14 @@ from typing import Any
 
 from missionc import kinematics, powerline
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
+from missionc.ir.events import BY_NAME, Event, Pool
+from missionc.ir.events.fields import C
 from missionc.ir.formula import Formula
 from missionc.ir.mission import (
     AltitudeMode,
     Box,
     Drone,
     DroneRole,
-    Event,
-    EventKind,
-    FailureMode,
     Firmware,
     Formulation,
     Home,
@@ -599,12 +598,73 @@ def _export(c: _Ctx, d: dict[str, Any]) -> ExportOptions:
     )
 
 
-_EVENT_NEEDS = {
-    EventKind.DRONE_FAILURE: ("drone", "time"),
-    EventKind.INSTALL_FAILURE: ("target",),
-    EventKind.STATION_CLOSED: ("station", "time"),
-    EventKind.DRONE_DELAY: ("drone", "time", "delay"),
-}
+class _EventNode:
+    """The FieldReader of an event's mapping in the mission file (MC102 a field its kind
+    needs is missing, MC201 an unknown name, MC103 a quantity, MC208 a time outside the
+    horizon); `ok` is False once a field is at fault."""
+
+    def __init__(
+        self,
+        c: _Ctx,
+        path: Path,
+        data: dict[str, Any],
+        pools: dict[Pool, set[str]],
+        horizon: float,
+    ) -> None:
+        self.c, self.path, self.data, self.pools, self.horizon = c, path, data, pools, horizon
+        self.ok = True
+
+    def _given(self, key: str) -> bool:
+        if key in self.data:
+            return True
+        self.c.sink.error(
+            "MC102",
+            f"event `{self.data['name']}` ({self.data['kind']}) needs `{key}`",
+            self.c.span(self.path),
+            hint=f"add `{key}:`",
+        )
+        self.ok = False
+        return False
+
+    def ref(self, pool: Pool, key: str | None = None) -> str:
+        key = key or pool
+        if not self._given(key):
+            return ""
+        name = str(self.data[key])
+        if name not in self.pools[pool]:
+            self.c.sink.error(
+                "MC201",
+                f"unknown {pool} `{name}` in event `{self.data['name']}`",
+                self.c.span((*self.path, key)),
+                hint=did_you_mean(name, self.pools[pool]),
+            )
+            self.ok = False
+        return name
+
+    def instant(self, key: str) -> float:
+        if not self._given(key):
+            return 0.0
+        t = self.c.q(self.data[key], Dim.TIME, (*self.path, key))
+        if not 0 <= t <= self.horizon:
+            self.c.sink.error(
+                "MC208",
+                f"event `{self.data['name']}` at {t:g} s is outside the horizon "
+                f"[0, {self.horizon:g}] s",
+                self.c.span((*self.path, key)),
+            )
+            self.ok = False
+        return t
+
+    def optional_instant(self, key: str) -> float | None:
+        return self.instant(key) if key in self.data else None
+
+    def duration(self, key: str) -> float:
+        if not self._given(key):
+            return 0.0
+        return self.c.q(self.data[key], Dim.TIME, (*self.path, key))
+
+    def choice(self, key: str, default: C) -> C:
+        return type(default)(self.data.get(key, default.value))
 
 
 def _events(
@@ -616,57 +676,20 @@ def _events(
     stations: list[Station],
     timing: Timing,
 ) -> tuple[Event, ...]:
+    """The events of the mission file, each read by its kind (`missionc.ir.events`)."""
     out: list[Event] = []
-    pools = {
+    pools: dict[Pool, set[str]] = {
         "drone": {d.name for d in drones},
         "target": {t.name for t in targets},
         "station": {s.name for s in stations},
     }
     for i, d in enumerate(items):
         p: Path = ("events", i)
-        kind = EventKind(d["kind"])
         ok = declare(d["name"], p)
-        for need in _EVENT_NEEDS[kind]:
-            if need not in d:
-                c.sink.error(
-                    "MC102",
-                    f"event `{d['name']}` ({kind.value}) needs `{need}`",
-                    c.span(p),
-                    hint=f"add `{need}:`",
-                )
-                ok = False
-        for field in ("drone", "target", "station"):
-            if field in d and d[field] not in pools[field]:
-                c.sink.error(
-                    "MC201",
-                    f"unknown {field} `{d[field]}` in event `{d['name']}`",
-                    c.span((*p, field)),
-                    hint=did_you_mean(d[field], pools[field]),
-                )
-                ok = False
-        time = c.q(d.get("time"), Dim.TIME, (*p, "time"), 0.0)
-        if not 0 <= time <= timing.horizon:
-            c.sink.error(
-                "MC208",
-                f"event `{d['name']}` at {time:g} s is outside the horizon "
-                f"[0, {timing.horizon:g}] s",
-                c.span((*p, "time")),
-            )
-            ok = False
-        if ok:
-            out.append(
-                Event(
-                    d["name"],
-                    kind,
-                    time,
-                    d.get("drone"),
-                    d.get("target"),
-                    d.get("station"),
-                    c.q(d.get("delay"), Dim.TIME, (*p, "delay"), 0.0),
-                    FailureMode(d.get("mode", "land_at_station")),
-                    c.span(p),
-                )
-            )
+        node = _EventNode(c, p, d, pools, timing.horizon)
+        event = BY_NAME[d["kind"]].read(d["name"], node, c.span(p))
+        if ok and node.ok:
+            out.append(event)
     return tuple(out)
 
 

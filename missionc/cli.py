@@ -338,16 +338,22 @@ def replan(build_dir: str, events: tuple[str, ...], fmt: str) -> None:
 @main.command(name="explain")
 @click.argument("code", required=False)
 def explain_cmd(code: str | None) -> None:
-    """Print what diagnostic CODE (e.g. MC204) means and how to fix it."""
+    """Print what diagnostic CODE (e.g. MC204) means and how to fix it, or what an event
+    kind (e.g. drone_failure) does."""
+    from missionc.ir.events import BY_NAME, explain_page
+
     if code is None:
-        for c in known_codes():
-            page = explain(c) or ""
-            title = page.splitlines()[0].lstrip("# ") if page else c
-            click.echo(title)
+        pages = [(c, explain(c)) for c in known_codes()]
+        pages += [(k, explain_page(k)) for k in BY_NAME]
+        for c, page in pages:
+            click.echo(page.splitlines()[0].lstrip("# ") if page else c)
         return
-    text = explain(code)
+    text = explain(code) or explain_page(code)
     if text is None:
-        click.echo(f"unknown diagnostic code {code!r}; `missionc explain` lists them", err=True)
+        click.echo(
+            f"unknown diagnostic code or event kind {code!r}; `missionc explain` lists them",
+            err=True,
+        )
         sys.exit(2)
     click.echo(text.rstrip())
 

@@ -38,5 +38,5 @@ def summarise(m: Mission) -> str:
     if m.requirements:
         lines.append("  requirements " + ", ".join(r.name for r in m.requirements))
     if m.events:
-        lines.append("  events      " + ", ".join(f"{e.name} ({e.kind.value})" for e in m.events))
+        lines.append("  events      " + ", ".join(f"{e.name} ({e.kind})" for e in m.events))
     return "\n".join(lines)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass
 
+from missionc.ir.events import Event
 from missionc.ir.formula import Formula
 from missionc.ir.span import NO_SPAN, Span
 
@@ -206,31 +207,6 @@ class Requirement:
     name: str
     text: str
     formula: Formula
-    span: Span = NO_SPAN
-
-
-class EventKind(enum.Enum):
-    DRONE_FAILURE = "drone_failure"
-    INSTALL_FAILURE = "install_failure"
-    STATION_CLOSED = "station_closed"
-    DRONE_DELAY = "drone_delay"
-
-
-class FailureMode(enum.Enum):
-    LAND_HERE = "land_here"
-    LAND_AT_STATION = "land_at_station"
-
-
-@dataclass(frozen=True, slots=True)
-class Event:
-    name: str
-    kind: EventKind
-    time: float
-    drone: str | None = None
-    target: str | None = None
-    station: str | None = None
-    delay: float = 0.0
-    mode: FailureMode = FailureMode.LAND_AT_STATION
     span: Span = NO_SPAN
 
 

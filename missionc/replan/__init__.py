@@ -12,6 +12,7 @@ order, so events chain), `replan_files(...)`, `replan_folder(event)` for the CLI
 
 from __future__ import annotations
 
+from missionc.ir.events.text import event_name, parse_event
 from missionc.replan.artefacts import replan_artefacts
 from missionc.replan.build import load_build, replan_files, replan_folder
 from missionc.replan.contingency import (
@@ -21,7 +22,6 @@ from missionc.replan.contingency import (
     contingencies,
 )
 from missionc.replan.core import ReplanDiff, ReplanResult, absorb, replan
-from missionc.replan.events import event_name, parse_event
 
 __all__ = [
     "ContingencyMode",

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from missionc.assign.legs import axis_time, detour
-from missionc.ir.mission import DroneRole, Event, Mission, Vec3
+from missionc.ir.events import Event
+from missionc.ir.mission import DroneRole, Mission, Vec3
 from missionc.ir.plan import DronePlan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.reassign import Candidate

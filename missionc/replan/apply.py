@@ -19,15 +19,8 @@ import math
 import numpy as np
 
 from missionc.diagnostics import DiagnosticSink
-from missionc.ir.mission import (
-    Box,
-    Event,
-    EventKind,
-    FailureMode,
-    Mission,
-    Station,
-    Vec3,
-)
+from missionc.ir.events import DroneDelay, DroneFailure, Event, FailureMode, InstallFailure
+from missionc.ir.mission import Box, Mission, Station, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import (
@@ -106,7 +99,7 @@ def _site(mission: Mission, drone: str, p: Vec3) -> Station:
 
 
 def _cut_failed(
-    mission: Mission, plan: Plan, traj: Trajectory, e: Event, st: DroneState
+    mission: Mission, plan: Plan, traj: Trajectory, e: DroneFailure, st: DroneState
 ) -> tuple[Mission, DronePlan, list[tuple[str, int]], list[tuple[str, int, float, float]]]:
     t = e.time
     timing = mission.timing
@@ -170,7 +163,7 @@ def repool(
     when there is no such sortie."""
     t = applied.time
     fixed = applied.failed or (
-        applied.event.drone if applied.event.kind is EventKind.DRONE_DELAY else None
+        applied.event.drone if isinstance(applied.event, DroneDelay) else None
     )
     kept: list[DronePlan] = []
     extra: list[tuple[str, str]] = []
@@ -224,7 +217,7 @@ def _delay(
     mission: Mission,
     plan: Plan,
     trajectory: Trajectory,
-    event: Event,
+    event: DroneDelay,
     reserve_delay: float,
     sink: DiagnosticSink,
 ) -> Applied:
@@ -235,7 +228,6 @@ def _delay(
     if event.drone not in {d.name for d in mission.drones}:
         sink.error("MC604", f"event `{event.name}`: the mission has no drone `{event.drone}`")
         sink.check()
-    assert event.drone is not None
     t, period = event.time, mission.timing.period
     sorties = plan.drone_plan(event.drone).sorties if event.drone in names else ()
     if not sorties or t >= sorties[-1].land:
@@ -306,13 +298,12 @@ def apply_event(
     delay = mission.timing.t_refill if reserve_delay is None else reserve_delay
     names = {d.name for d in mission.drones}
     span = event.span
-    if event.kind is EventKind.DRONE_FAILURE:
+    if isinstance(event, DroneFailure):
         if event.drone not in names:
             sink.error(
                 "MC604", f"event `{event.name}`: the mission has no drone `{event.drone}`", span
             )
             sink.check()
-        assert event.drone is not None
         t = event.time
         states = fleet_state(mission, plan, trajectory, t)
         st = states[event.drone]
@@ -367,13 +358,13 @@ def apply_event(
             tuple(cancelled),
             tuple(retimed),
         )
-    if event.kind is EventKind.INSTALL_FAILURE:
+    if isinstance(event, InstallFailure):
         hit = [(d, i, v) for d, i, v in plan.visits() if v.target == event.target]
         if not hit:
             sink.error("MC604", f"event `{event.name}`: no visit of target `{event.target}`", span)
             sink.check()
         drone, index, visit = hit[0]
-        t = visit.end if event.time < visit.end else event.time
+        t = visit.end if event.time is None or event.time < visit.end else event.time
         states = fleet_state(mission, plan, trajectory, t)
         kept_plans = []
         for p in plan.drones:
@@ -387,7 +378,6 @@ def apply_event(
             )
             kept_plans.append(dataclasses.replace(p, sorties=ss))
         cands = candidates(mission, tuple(kept_plans), trajectory, None, t, delay)
-        assert event.target is not None
         return Applied(
             event,
             t,
@@ -401,7 +391,6 @@ def apply_event(
             (),
             (),
         )
-    if event.kind is EventKind.DRONE_DELAY:
+    if isinstance(event, DroneDelay):
         return _delay(mission, plan, trajectory, event, delay, sink)
-    assert event.kind is EventKind.STATION_CLOSED, event.kind
     return close_station(mission, plan, trajectory, event, delay)

@@ -19,21 +19,9 @@ from typing import Any
 from missionc.emit import emit_artefacts
 from missionc.emit.canonical import canonical_json
 from missionc.emit.manifest import extend_manifest, sortie_paths
-from missionc.ir.mission import Event
+from missionc.ir.events import subject
+from missionc.ir.events.record import event_record
 from missionc.replan.core import ReplanResult
-
-
-def event_json(e: Event) -> dict[str, Any]:
-    return {
-        "name": e.name,
-        "kind": e.kind.value,
-        "time_s": e.time,
-        "drone": e.drone,
-        "target": e.target,
-        "station": e.station,
-        "delay_s": e.delay,
-        "mode": e.mode.value,
-    }
 
 
 def replan_document(r: ReplanResult, files: dict[str, bytes]) -> dict[str, Any]:
@@ -61,7 +49,7 @@ def replan_document(r: ReplanResult, files: dict[str, bytes]) -> dict[str, Any]:
                     }
                 )
     return {
-        "event": event_json(r.event),
+        "event": event_record(r.event),
         "time_s": r.time,
         "state": [
             {
@@ -108,9 +96,9 @@ def replan_artefacts(r: ReplanResult, *, tool_version: str) -> dict[str, bytes]:
         notes=notes,
         metadata={
             "event": e.name,
-            "kind": e.kind.value,
+            "kind": e.kind,
             "time_s": f"{r.time:g}",
-            "subject": e.drone or e.target or e.station or "",
+            "subject": subject(e),
             "lost": ",".join(r.lost),
         },
     )

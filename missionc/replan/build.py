@@ -37,8 +37,10 @@ from pathlib import Path
 from typing import Any
 
 from missionc.diagnostics import Diagnostic, MissionError
+from missionc.ir.events import DroneDelay, DroneFailure, Event, InstallFailure
+from missionc.ir.events.record import MalformedRecord, event_from_record
 from missionc.ir.load import plan_from_data, trajectory_from_data
-from missionc.ir.mission import Event, EventKind, FailureMode, Mission
+from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
 from missionc.ir.trajectory import Trajectory
@@ -160,42 +162,12 @@ def read_build(build_dir: str | Path) -> BuildInputs:
 
 
 def event_from_json(data: object, *, where: str = "the event") -> Event:
-    """The Event written as `replan.artefacts.event_json(e)`, without its span (MC606 when
-    `data` is not of that shape; `where` names it in the message)."""
-    problem = None
-    if not isinstance(data, dict):
-        problem = "not a JSON object"
-    else:
-        names = ("name", "drone", "target", "station")
-        numbers = ("time_s", "delay_s")
-        missing = [k for k in (*names, *numbers, "kind", "mode") if k not in data]
-        if missing:
-            problem = f"no {', '.join(missing)}"
-        elif not isinstance(data["name"], str) or any(
-            data[k] is not None and not isinstance(data[k], str) for k in names[1:]
-        ):
-            problem = "a name that is not a string"
-        elif any(
-            isinstance(data[k], bool) or not isinstance(data[k], int | float) for k in numbers
-        ):
-            problem = "a time or delay that is not a number"
-        elif data["kind"] not in {k.value for k in EventKind}:
-            problem = f"unknown kind `{data['kind']}`"
-        elif data["mode"] not in {m.value for m in FailureMode}:
-            problem = f"unknown failure mode `{data['mode']}`"
-    if problem is not None:
-        raise _fail(f"{where} is malformed: {problem}", _AGAIN)
-    assert isinstance(data, dict)
-    return Event(
-        data["name"],
-        EventKind(data["kind"]),
-        float(data["time_s"]),
-        drone=data["drone"],
-        target=data["target"],
-        station=data["station"],
-        delay=float(data["delay_s"]),
-        mode=FailureMode(data["mode"]),
-    )
+    """The Event written as `event_record(e)`, without its span (MC606 when `data` is not
+    of that shape; `where` names it in the message)."""
+    try:
+        return event_from_record(data)
+    except MalformedRecord as exc:
+        raise _fail(f"{where} is malformed: {exc}", _AGAIN) from None
 
 
 def _check_verdict(
@@ -304,7 +276,7 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
 def _event_time(event: Event, plan: Plan) -> float | None:
     """When `event` happens in `plan`: its time, or for an install failure given without one
     the end of the target's hold (None when the plan has no visit of it)."""
-    if event.kind is EventKind.INSTALL_FAILURE and event.time < 0:
+    if isinstance(event, InstallFailure) and event.time is None:
         ends = [v.end for _, _, v in plan.visits() if v.target == event.target]
         return ends[0] if ends else None
     return event.time
@@ -330,10 +302,7 @@ def check_next(inputs: BuildInputs, event: Event) -> None:
                 )
             ]
         )
-    if event.drone in inputs.lost and event.kind in (
-        EventKind.DRONE_FAILURE,
-        EventKind.DRONE_DELAY,
-    ):
+    if isinstance(event, DroneFailure | DroneDelay) and event.drone in inputs.lost:
         raise MissionError(
             [
                 Diagnostic(

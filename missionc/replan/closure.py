@@ -23,7 +23,8 @@ from collections.abc import Collection
 import numpy as np
 
 from missionc.diagnostics import DiagnosticSink, did_you_mean
-from missionc.ir.mission import Event, Mission, Vec3
+from missionc.ir.events import StationClosed
+from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
@@ -102,7 +103,7 @@ def close_station(
     mission: Mission,
     plan: Plan,
     trajectory: Trajectory,
-    event: Event,
+    event: StationClosed,
     reserve_delay: float,
 ) -> Applied:
     """The closure applied to the plan (see the module docstring)."""
@@ -117,7 +118,6 @@ def close_station(
             hint=did_you_mean(str(c), names) or f"stations: {', '.join(names)}",
         )
         sink.check()
-    assert c is not None
     uses = [
         s.land if s.end_station == c else s.takeoff
         for p in plan.drones

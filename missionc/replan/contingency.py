@@ -27,7 +27,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from missionc.diagnostics import MissionError
-from missionc.ir.mission import Event, EventKind, FailureMode, Mission
+from missionc.ir.events import DroneFailure, FailureMode
+from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.apply import apply_event
@@ -145,26 +146,24 @@ class ContingencyTable:
         return "\n".join(out) + "\n"
 
 
-def losses(mission: Mission, plan: Plan) -> tuple[tuple[int, Event], ...]:
+def losses(mission: Mission, plan: Plan) -> tuple[tuple[int, DroneFailure], ...]:
     """Every drone lost just before each of its sorties: (sortie index, event), in mission
     order, then time."""
-    out: list[tuple[int, Event]] = []
+    out: list[tuple[int, DroneFailure]] = []
     for d in mission.drones:
         sorties = next((p.sorties for p in plan.drones if p.drone == d.name), ())
         for k, s in enumerate(sorties):
             t = 0.0 if k == 0 else sorties[k - 1].land
-            ev = Event(
-                f"{d.name}_lost_before_{s.index}",
-                EventKind.DRONE_FAILURE,
-                t,
-                drone=d.name,
-                mode=FailureMode.LAND_AT_STATION,
+            ev = DroneFailure(
+                f"{d.name}_lost_before_{s.index}", t, d.name, FailureMode.LAND_AT_STATION
             )
             out.append((s.index, ev))
     return tuple(out)
 
 
-_Task = tuple[Mission, Plan, Trajectory, int, Event, ContingencyMode, float | None, float, str]
+_Task = tuple[
+    Mission, Plan, Trajectory, int, DroneFailure, ContingencyMode, float | None, float, str
+]
 
 
 def _row(task: _Task) -> tuple[ContingencyRow, dict[str, bytes]]:
@@ -186,7 +185,7 @@ def _row(task: _Task) -> tuple[ContingencyRow, dict[str, bytes]]:
     )
     kept_finish = max((p.finish for p in applied.kept), default=0.0)
     row = ContingencyRow(
-        drone=str(ev.drone),
+        drone=ev.drone,
         before_sortie=index,
         time=ev.time,
         left_over=left,

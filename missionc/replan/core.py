@@ -22,7 +22,8 @@ from collections.abc import Collection
 from dataclasses import dataclass
 
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.ir.mission import Event, Mission, ObjectiveKind
+from missionc.ir.events import Event
+from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
@@ -76,7 +77,7 @@ class ReplanResult:
     def summary(self) -> str:
         """A few lines for the terminal: the event, what changed, the new verdict."""
         e, d = self.event, self.diff
-        lines = [f"event `{e.name}` ({e.kind.value}) at {self.time:g} s"]
+        lines = [f"event `{e.name}` ({e.kind}) at {self.time:g} s"]
         if d.reassigned:
             moves = ", ".join(f"{q} {a}->{b}" for q, a, b in d.reassigned)
             lines.append(f"  reassigned: {moves}")

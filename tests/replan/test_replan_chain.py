@@ -20,10 +20,17 @@ import pytest
 
 from missionc import api
 from missionc.diagnostics import MissionError
-from missionc.ir.mission import Event, EventKind, FailureMode
+from missionc.ir.events import (
+    DroneDelay,
+    DroneFailure,
+    Event,
+    FailureMode,
+    InstallFailure,
+    StationClosed,
+)
+from missionc.ir.events.record import event_record
 from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY, exact_json
 from missionc.replan import parse_event, replan
-from missionc.replan.artefacts import event_json
 from missionc.replan.build import BuildInputs, event_from_json, read_build
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -161,9 +168,9 @@ def test_three_events_chain(base: Path) -> None:
     assert "after: drone_delay-d2-10s-by3s, drone_failure-d2-60s (lost: d2)" in summary
     b = _same_as_replan(f2, "drone_delay d3 65 2", f3)
     assert b.lost == ("d2",) and [e.kind for e in b.events] == [
-        EventKind.DRONE_DELAY,
-        EventKind.DRONE_FAILURE,
-        EventKind.DRONE_DELAY,
+        "drone_delay",
+        "drone_failure",
+        "drone_delay",
     ]
     _check_chain(f3)
 
@@ -293,19 +300,32 @@ def test_a_chain_on_the_command_line(base: Path, tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     "event",
     [
-        Event("a", EventKind.DRONE_FAILURE, 48.0, drone="d1", mode=FailureMode.LAND_HERE),
-        Event("b", EventKind.INSTALL_FAILURE, -1.0, target="s01_sw_03"),
-        Event("c", EventKind.STATION_CLOSED, 60.0, station="rs2"),
-        Event("d", EventKind.DRONE_DELAY, 30.0, drone="d2", delay=10.0),
+        DroneFailure("a", 48.0, "d1", FailureMode.LAND_HERE),
+        InstallFailure("b", "s01_sw_03"),
+        InstallFailure("b2", "s01_sw_03", 70.0),
+        StationClosed("c", 60.0, "rs2"),
+        DroneDelay("d", 30.0, "d2", 10.0),
     ],
 )
 def test_an_event_reads_back_from_its_json(event: Event) -> None:
-    assert event_from_json(json.loads(json.dumps(event_json(event)))) == event
+    assert event_from_json(json.loads(json.dumps(event_record(event)))) == event
 
 
 def test_a_malformed_recorded_event_is_mc606() -> None:
-    good = event_json(Event("a", EventKind.DRONE_FAILURE, 48.0, drone="d1"))
-    for bad in (None, {**good, "kind": "meteor"}, {**good, "time_s": "48"}, {"name": "a"}):
+    good = event_record(DroneFailure("a", 48.0, "d1"))
+    no_drone = {k: v for k, v in good.items() if k != "drone"}
+    for bad in (
+        None,
+        {**good, "kind": "meteor"},
+        {**good, "kind": ["drone_failure"]},
+        {**good, "time_s": "48"},
+        {**good, "time_s": True},
+        {**good, "drone": 3},
+        {**good, "mode": "explode"},
+        {**good, "name": None},
+        no_drone,
+        {"name": "a"},
+    ):
         with pytest.raises(MissionError) as err:
             event_from_json(bad)
         assert _code(err) == "MC606"

@@ -11,27 +11,35 @@ import pytest
 from replan_cases import built
 
 from missionc.diagnostics import MissionError, explain
-from missionc.ir.mission import DroneRole, EventKind, FailureMode
+from missionc.ir.events import DroneDelay, DroneFailure, FailureMode, InstallFailure, StationClosed
+from missionc.ir.mission import DroneRole
 from missionc.replan import ContingencyMode, contingencies, parse_event, replan
 
 
 def test_parse_event_forms() -> None:
     m, _, _ = built()
     e = parse_event("d1 fails at 48", m)
+    assert isinstance(e, DroneFailure)
     assert (e.kind, e.drone, e.time, e.mode) == (
-        EventKind.DRONE_FAILURE,
+        "drone_failure",
         "d1",
         48.0,
         FailureMode.LAND_AT_STATION,
     )
     e = parse_event("drone_failure d2 30.5 s land_here", m)
+    assert isinstance(e, DroneFailure)
     assert (e.drone, e.time, e.mode) == ("d2", 30.5, FailureMode.LAND_HERE)
     e = parse_event("install_failure s01_sw_03", m)
-    assert (e.kind, e.target, e.time) == (EventKind.INSTALL_FAILURE, "s01_sw_03", -1.0)
+    assert isinstance(e, InstallFailure)
+    assert (e.kind, e.target, e.time) == ("install_failure", "s01_sw_03", None)
+    e = parse_event("install_failure s01_sw_03 70", m)
+    assert isinstance(e, InstallFailure) and e.time == 70.0
     e = parse_event("station_closed rs2 60s", m)
-    assert (e.kind, e.station, e.time) == (EventKind.STATION_CLOSED, "rs2", 60.0)
+    assert isinstance(e, StationClosed)
+    assert (e.kind, e.station, e.time) == ("station_closed", "rs2", 60.0)
     e = parse_event("drone_delay d2 30 10", m)
-    assert (e.kind, e.drone, e.time, e.delay) == (EventKind.DRONE_DELAY, "d2", 30.0, 10.0)
+    assert isinstance(e, DroneDelay)
+    assert (e.kind, e.drone, e.time, e.delay) == ("drone_delay", "d2", 30.0, 10.0)
     assert re.fullmatch(r"[A-Za-z0-9_.-]+", e.name)
 
 
@@ -55,7 +63,8 @@ def test_parse_event_errors(text: str, code: str) -> None:
 
 
 def test_every_replan_code_has_a_page() -> None:
-    src = "".join(p.read_text() for p in Path("missionc/replan").glob("*.py"))
+    files = [*Path("missionc/replan").rglob("*.py"), *Path("missionc/ir/events").glob("*.py")]
+    src = "".join(p.read_text() for p in files)
     codes = sorted(set(re.findall(r'"(MC6\d\d)"', src)))
     assert codes, "no MC6xx code found"
     for code in codes:

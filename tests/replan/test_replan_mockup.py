@@ -12,7 +12,8 @@ import pytest
 from replan_cases import built
 
 from missionc.diagnostics import MissionError
-from missionc.ir.mission import DroneRole, Event, EventKind, FailureMode, Mission
+from missionc.ir.events import DroneFailure, FailureMode
+from missionc.ir.mission import DroneRole, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.replan import ReplanResult, parse_event, replan, replan_artefacts
@@ -24,7 +25,7 @@ def lost_after_first_sortie() -> ReplanResult:
     m, p, tr = built()
     t = p.drone_plan("d1").sorties[0].land  # the end of d1's first sortie, from the plan
     event = dataclasses.replace(m.events[0], time=t)
-    assert event.kind is EventKind.DRONE_FAILURE and event.drone == "d1"
+    assert isinstance(event, DroneFailure) and event.drone == "d1"
     return replan(m, p, tr, event)
 
 
@@ -143,7 +144,7 @@ def test_mc601_without_reserve_reports_the_partial_plan() -> None:
         m, drones=tuple(d for d in m.drones if d.role is not DroneRole.RESERVE)
     )
     traj = dataclasses.replace(tr, drones=tuple(d for d in tr.drones if d.drone != "d3"))
-    ev = Event("d1_at_0", EventKind.DRONE_FAILURE, 0.0, drone="d1")
+    ev = DroneFailure("d1_at_0", 0.0, "d1")
     with pytest.raises(MissionError) as err:
         replan(no_reserve, p, traj, ev)
     d = err.value.diagnostics[0]
@@ -155,7 +156,7 @@ def test_mc602_after_the_drone_finished() -> None:
     m, p, tr = built()
     t = p.drone_plan("d1").finish + 1.0
     with pytest.raises(MissionError) as err:
-        replan(m, p, tr, Event("late", EventKind.DRONE_FAILURE, t, drone="d1"))
+        replan(m, p, tr, DroneFailure("late", t, "d1"))
     assert err.value.diagnostics[0].code == "MC602"
 
 
