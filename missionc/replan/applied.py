@@ -35,8 +35,9 @@ class Applied:
     `targets` the targets to reassign, `origin` (target, drone that had it) for each;
     `candidates` the drones that can take them; `failed` the drone lost (if any); `closed`
     the stations no new sortie may use; `cancelled` (drone, sortie index) and `retimed`
-    (drone, sortie index, old landing, new landing); `t_pin` the waypoint time up to which
-    every trajectory is kept."""
+    (drone, sortie index, old landing, new landing); `rewritten` the drone whose own plan
+    the event rewrote (the failed or delayed one: a wider reassignment leaves it as it is);
+    `t_pin` the waypoint time up to which every trajectory is kept."""
 
     event: Event
     time: float
@@ -50,6 +51,7 @@ class Applied:
     cancelled: tuple[tuple[str, int], ...]
     retimed: tuple[tuple[str, int, float, float], ...]
     closed: tuple[str, ...] = ()
+    rewritten: str | None = None
 
     @property
     def t_pin(self) -> float:

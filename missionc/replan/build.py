@@ -45,7 +45,8 @@ from missionc.ir.plan import Plan
 from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.artefacts import replan_artefacts
-from missionc.replan.core import ReplanResult, replan, replanned_mission
+from missionc.replan.core import ReplanResult, replan
+from missionc.replan.merge import replanned_mission
 
 CHAIN_FOLDERS = ("replan", "contingencies")
 """The folders of a build that hold its replanned builds (one per event)."""
@@ -204,7 +205,7 @@ def _check_verdict(
 
 def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
     """The inputs of the replanned build in `folder` (see the module doc)."""
-    from missionc.replan.apply import apply_event
+    from missionc.replan.handlers import apply_event
 
     parent = folder.parent.parent
     if folder.parent.name not in CHAIN_FOLDERS or not (parent / "manifest.json").is_file():

@@ -16,21 +16,21 @@ their original trajectory; if that misses ε, every drone is re-solved from the 
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from collections.abc import Collection
 from dataclasses import dataclass
 
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.events import Event
-from missionc.ir.mission import Mission, ObjectiveKind
-from missionc.ir.plan import DronePlan, Plan, Sortie
+from missionc.ir.mission import Mission
+from missionc.ir.plan import Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 from missionc.replan.applied import Applied
-from missionc.replan.apply import apply_event, repool
-from missionc.replan.closure import without_stations
-from missionc.replan.reassign import Reassignment, reassign
+from missionc.replan.handlers import apply_event, handler_for
+from missionc.replan.merge import replanned_mission
+from missionc.replan.reassign import Reassignment, reassign, without_stations
+from missionc.replan.repool import repool
 from missionc.trajectory.coupling import TrajectorySettings
 
 
@@ -103,46 +103,6 @@ def _index(t: float, period: float) -> int:
     return round(t / period)
 
 
-def merge(mission: Mission, applied: Applied, new: Reassignment, base: Plan) -> Plan:
-    """The kept plans with the new sorties appended (indices continued, the previous last
-    sortie given its refill), as a Plan over the whole horizon."""
-    timing = mission.timing
-    refill = math.ceil(timing.t_refill / timing.period - 1e-9) * timing.period
-    plans: list[DronePlan] = []
-    for dp in applied.kept:
-        extra = new.of(dp.drone)
-        sorties: list[Sortie] = list(dp.sorties)
-        if extra:
-            if sorties:
-                last = sorties[-1]
-                sorties[-1] = dataclasses.replace(last, refill_end=last.land + refill)
-            base_index = len(sorties)
-            sorties += [dataclasses.replace(s, index=base_index + i) for i, s in enumerate(extra)]
-            final = extra[-1].end_station
-        else:
-            final = sorties[-1].end_station if sorties else dp.final_station
-        plans.append(DronePlan(dp.drone, dp.start_station, final, tuple(sorties)))
-    order = {d.name: i for i, d in enumerate(mission.drones)}
-    plans.sort(key=lambda p: order.get(p.drone, len(order)))
-    makespan = max((p.finish for p in plans), default=0.0)
-    total = float(sum(p.length for p in plans))
-    kept_finish = max((p.finish for p in applied.kept), default=0.0)
-    objective = makespan if mission.objective.kind is ObjectiveKind.MAKESPAN else total
-    bound = kept_finish if mission.objective.kind is ObjectiveKind.MAKESPAN else 0.0
-    bound = min(bound, objective)
-    return Plan(
-        mission=mission.name,
-        objective_kind=mission.objective.kind,
-        objective=objective,
-        bound=bound,
-        gap=max(0.0, (objective - bound) / max(abs(objective), 1e-9)),
-        status=base.status,
-        drones=tuple(plans),
-        total_distance=total,
-        makespan=makespan,
-    )
-
-
 def absorb(
     mission: Mission,
     trajectory: Trajectory,
@@ -191,27 +151,6 @@ def absorb(
     if broad is not None and len(broad.unplaced) < len(narrow.unplaced):
         return pooled, broad
     return applied, narrow
-
-
-def replanned_mission(applied: Applied, plan: Plan) -> Mission:
-    """The mission of the build replanned after `applied.event` with `plan` (its Plan over
-    the whole horizon): the mission as the event leaves it (`apply_event`: a LAND_HERE
-    landing site, a failed drone's new home), and every drone whose `plan` now ends at
-    another station than its home ending its day there. `replan` and the reading of a
-    replanned build folder both use it, so the two give the same Mission."""
-    return _homes(applied.mission, plan)
-
-
-def _homes(mission: Mission, plan: Plan) -> Mission:
-    """A drone whose plan now ends at another station than its home ends its day there."""
-    ends = {p.drone: p.sorties[-1].end_station for p in plan.drones if p.sorties}
-    drones = tuple(
-        dataclasses.replace(d, home=ends[d.name])
-        if d.name in ends and mission.home_box(d) != mission.station(ends[d.name]).box
-        else d
-        for d in mission.drones
-    )
-    return dataclasses.replace(mission, drones=drones)
 
 
 def _same(a: Sortie, b: Sortie) -> bool:
@@ -346,7 +285,7 @@ def complete_replan(
     t0 = time.perf_counter() - assign_seconds
     secs: dict[str, float] = {"assign": assign_seconds}
     event = applied.event
-    plan2 = merge(applied.mission, applied, new, plan)
+    plan2 = handler_for(event).merge(applied.mission, applied, new, plan)
     m2 = replanned_mission(applied, plan2)
     period = m2.timing.period
     k0 = _index(applied.t_pin, period)

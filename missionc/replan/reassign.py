@@ -13,14 +13,17 @@ A candidate that stands at a station other than its home and gets no target is l
 (its ferry home is dropped: its day ends at that station); since that ferry counted in the
 makespan the solve minimised, the targets are then solved once more without such drones and
 the plan that finishes first is kept. When the targets do not all fit, the largest leading
-share (line order) that does is found by bisection.
+share (line order) that does is found by bisection. `without_stations` gives the mission the
+new sorties are planned in once stations have closed.
 """
 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
+
+import numpy as np
 
 from missionc.diagnostics import MissionError
 from missionc.ir.mission import DroneRole, Mission, Vec3
@@ -85,6 +88,35 @@ def sub_mission(
         requirements=(),
         events=(),
     )
+
+
+def without_stations(mission: Mission, closed: Collection[str]) -> Mission:
+    """The mission with the `closed` stations removed; a drone that starts or ends its day in
+    one of them is given the nearest open station instead (distance between centres, ties
+    by name). `mission` itself when nothing is closed."""
+    if not closed:
+        return mission
+    gone = set(closed)
+    stations = tuple(s for s in mission.stations if s.name not in gone)
+    if not stations:
+        return dataclasses.replace(mission, stations=stations)
+
+    def nearest(name: str) -> str:
+        c = np.asarray(mission.station(name).box.center)
+        return min(
+            stations,
+            key=lambda s: (float(np.linalg.norm(np.asarray(s.box.center) - c)), s.name),
+        ).name
+
+    drones = tuple(
+        dataclasses.replace(
+            d,
+            start=nearest(d.start) if d.start in gone else d.start,
+            home=nearest(d.home) if d.home in gone else d.home,
+        )
+        for d in mission.drones
+    )
+    return dataclasses.replace(mission, stations=stations, drones=drones)
 
 
 Placed = tuple[tuple[tuple[str, tuple[Sortie, ...]], ...], float]

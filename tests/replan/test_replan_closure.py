@@ -9,7 +9,7 @@ from replan_cases import built
 from missionc.diagnostics import MissionError
 from missionc.ir.plan import Plan
 from missionc.replan import parse_event, replan
-from missionc.replan.closure import without_stations
+from missionc.replan.reassign import without_stations
 
 
 def assert_closed_after(plan: Plan, station: str, t: float) -> None:

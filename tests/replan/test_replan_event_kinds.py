@@ -172,3 +172,12 @@ def test_every_kind_has_its_page_and_every_page_a_kind() -> None:
         assert r.exit_code == 0 and r.output.startswith(f"# {k}: ")
         assert page.splitlines()[0][2:] in listing
     assert explain_page("meteor") is None
+
+
+def test_every_kind_has_a_handler_of_its_own_module() -> None:
+    from missionc.replan.handlers import HANDLERS
+
+    assert list(HANDLERS) == list(KINDS)
+    for k, h in HANDLERS.items():
+        assert h.apply.__module__ == f"missionc.replan.handlers.{kind_name(k)}"
+        assert Path(f"missionc/replan/handlers/{kind_name(k)}.py").is_file()

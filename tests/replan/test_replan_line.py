@@ -65,11 +65,11 @@ def test_two_visitors_of_a_station_get_spots_apart() -> None:
 
 
 def test_a_landing_site_keeps_clear_of_every_pad_and_landing_spot() -> None:
-    from missionc.replan.apply import LANDING_SITE_HALF, _site
+    from missionc.replan.landing_site import LANDING_SITE_HALF, landing_site
     from missionc.trajectory.windows import autopilot_margin, landing_spot
 
     m, _, _ = built("fixtures/line_1span.yaml")
-    site = _site(m, "d3", (216.9, -30.4, 8.0)).box  # beside rs2, where d1 and d2 may land
+    site = landing_site(m, "d3", (216.9, -30.4, 8.0)).box  # beside rs2, where d1 and d2 may land
     centre = ((site.lo[0] + site.hi[0]) / 2, (site.lo[1] + site.hi[1]) / 2)
     gamma = m.safety.separation + 2 * autopilot_margin(m)
     others = [d for d in m.drones if d.name != "d3"]

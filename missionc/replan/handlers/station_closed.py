@@ -1,6 +1,7 @@
-"""A station closes at time t: no take-off from it, no landing in it and no refill there after t.
+"""`station_closed` applied to a built plan: no take-off from the station, no landing in it
+and no refill there after t.
 
-Input: Mission, Plan, Trajectory and a STATION_CLOSED Event. Output: an `Applied` with the
+Input: Mission, Plan, Trajectory and a StationClosed. Output: an `Applied` with the
 closed station in `closed`:
 - a sortie in flight at t that was to land in the closed station still installs what it has
   on board, then lands in the open station it reaches first (its landing is retimed);
@@ -18,9 +19,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Collection
-
-import numpy as np
 
 from missionc.diagnostics import DiagnosticSink, did_you_mean
 from missionc.ir.events import StationClosed
@@ -28,40 +26,12 @@ from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
-from missionc.replan.state import ceil_period, fleet_state, position_at
+from missionc.replan.handler import Handler
+from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
 from missionc.trajectory.windows import flare_periods, landing_spot
 
 SLACK_PERIODS = 4
 """Periods added to a redirected landing (the estimate is from rest to rest)."""
-
-
-def without_stations(mission: Mission, closed: Collection[str]) -> Mission:
-    """The mission with the `closed` stations removed; a drone that starts or ends its day in
-    one of them is given the nearest open station instead (distance between centres, ties
-    by name). `mission` itself when nothing is closed."""
-    if not closed:
-        return mission
-    gone = set(closed)
-    stations = tuple(s for s in mission.stations if s.name not in gone)
-    if not stations:
-        return dataclasses.replace(mission, stations=stations)
-
-    def nearest(name: str) -> str:
-        c = np.asarray(mission.station(name).box.center)
-        return min(
-            stations,
-            key=lambda s: (float(np.linalg.norm(np.asarray(s.box.center) - c)), s.name),
-        ).name
-
-    drones = tuple(
-        dataclasses.replace(
-            d,
-            start=nearest(d.start) if d.start in gone else d.start,
-            home=nearest(d.home) if d.home in gone else d.home,
-        )
-        for d in mission.drones
-    )
-    return dataclasses.replace(mission, stations=stations, drones=drones)
 
 
 def _redirect(
@@ -99,23 +69,17 @@ def _redirect(
     return dataclasses.replace(s, end_station=name, land=land, refill_end=land)
 
 
-def close_station(
-    mission: Mission,
-    plan: Plan,
-    trajectory: Trajectory,
-    event: StationClosed,
-    reserve_delay: float,
-) -> Applied:
-    """The closure applied to the plan (see the module docstring)."""
-    sink = DiagnosticSink()
+def _check(mission: Mission, plan: Plan, e: StationClosed, sink: DiagnosticSink) -> None:
+    """MC604 for an unknown station, MC602 when nothing uses it after the closing time,
+    MC601 when it is the only station."""
     names = [s.name for s in mission.stations]
-    c, t = event.station, event.time
+    c, t = e.station, e.time
     if c not in names:
         sink.error(
             "MC604",
-            f"event `{event.name}`: the mission has no station `{c}`",
-            event.span,
-            hint=did_you_mean(str(c), names) or f"stations: {', '.join(names)}",
+            f"event `{e.name}`: the mission has no station `{c}`",
+            e.span,
+            hint=did_you_mean(c, names) or f"stations: {', '.join(names)}",
         )
         sink.check()
     uses = [
@@ -127,60 +91,84 @@ def close_station(
     if not 0 <= t <= mission.timing.horizon or not any(u > t for u in uses):
         sink.error(
             "MC602",
-            f"event `{event.name}`: station `{c}` closes at {t:g} s, but "
+            f"event `{e.name}`: station `{c}` closes at {t:g} s, but "
             + (
                 "that is outside the horizon"
                 if not 0 <= t <= mission.timing.horizon
                 else "no sortie takes off from it or lands in it after that"
             )
             + "; nothing to replan",
-            event.span,
+            e.span,
             hint="give a time before the station's last use",
         )
         sink.check()
     if len(names) < 2:
         sink.error(
             "MC601",
-            f"event `{event.name}`: station `{c}` is the mission's only station; no drone can "
+            f"event `{e.name}`: station `{c}` is the mission's only station; no drone can "
             "land or refill after it closes",
-            event.span,
+            e.span,
             hint="add a station",
         )
         sink.check()
-    states = fleet_state(mission, plan, trajectory, t)
+
+
+def _kept(
+    mission: Mission,
+    trajectory: Trajectory,
+    e: StationClosed,
+    dp: DronePlan,
+    states: dict[str, DroneState],
+    sink: DiagnosticSink,
+) -> list[Sortie]:
+    """The sorties of `dp` the closure keeps: those before it, those in flight (redirected
+    when they were to land in the station; MC601 when that lands after the horizon), and
+    those after it up to the first that would use the station."""
+    c, t, horizon = e.station, e.time, mission.timing.horizon
+    out: list[Sortie] = []
+    for s in dp.sorties:
+        if s.land <= t or (s.takeoff < t and s.end_station != c):
+            out.append(s)
+        elif s.takeoff < t:
+            new = _redirect(mission, trajectory, s, t, states[s.drone].velocity, c)
+            assert new is not None  # another station exists
+            if new.land > horizon + 1e-9:
+                sink.error(
+                    "MC601",
+                    f"event `{e.name}`: drone `{s.drone}`, in flight when `{c}` closes, "
+                    f"reaches another station only at {new.land:g} s, after the horizon of "
+                    f"{horizon:g} s",
+                    e.span,
+                    hint="raise timing.horizon or place a station nearer the line",
+                )
+                sink.check()
+            out.append(new)
+        elif c in (s.start_station, s.end_station):
+            break
+        else:
+            out.append(s)
+    return out
+
+
+def apply(
+    mission: Mission, plan: Plan, trajectory: Trajectory, e: StationClosed, reserve_delay: float
+) -> Applied:
+    """The closure applied to the plan (see the module docstring)."""
+    sink = DiagnosticSink()
+    _check(mission, plan, e, sink)
+    states = fleet_state(mission, plan, trajectory, e.time)
     kept: list[DronePlan] = []
     left: list[tuple[str, str]] = []
     cancelled: list[tuple[str, int]] = []
     retimed: list[tuple[str, int, float, float]] = []
     homes: dict[str, str] = {}
-    horizon = mission.timing.horizon
     for dp in plan.drones:
-        out: list[Sortie] = []
-        for s in dp.sorties:
-            if s.land <= t:
-                out.append(s)
-            elif s.takeoff < t:
-                if s.end_station != c:
-                    out.append(s)
-                    continue
-                new = _redirect(mission, trajectory, s, t, states[s.drone].velocity, c)
-                assert new is not None  # another station exists
-                if new.land > horizon + 1e-9:
-                    sink.error(
-                        "MC601",
-                        f"event `{event.name}`: drone `{s.drone}`, in flight when `{c}` "
-                        f"closes, reaches another station only at {new.land:g} s, after the "
-                        f"horizon of {horizon:g} s",
-                        event.span,
-                        hint="raise timing.horizon or place a station nearer the line",
-                    )
-                    sink.check()
-                retimed.append((s.drone, s.index, s.land, new.land))
-                out.append(new)
-            elif c in (s.start_station, s.end_station):
-                break
-            else:
-                out.append(s)
+        out = _kept(mission, trajectory, e, dp, states, sink)
+        retimed += [
+            (dp.drone, a.index, a.land, b.land)
+            for a, b in zip(dp.sorties, out, strict=False)
+            if a != b
+        ]
         dropped = dp.sorties[len(out) :]
         if dropped and out:
             out[-1] = final_sortie(out[-1])
@@ -195,16 +183,21 @@ def close_station(
     left.sort(key=lambda x: order[x[0]])
     plans = tuple(kept)
     return Applied(
-        event,
-        t,
-        with_homes(mission, homes),
-        plans,
-        tuple(q for q, _ in left),
-        tuple(left),
-        candidates(mission, plans, trajectory, None, t, reserve_delay, closed=(c,)),
-        None,
-        tuple(states[d.name] for d in mission.drones),
-        tuple(cancelled),
-        tuple(retimed),
-        (c,),
+        event=e,
+        time=e.time,
+        mission=with_homes(mission, homes),
+        kept=plans,
+        targets=tuple(q for q, _ in left),
+        origin=tuple(left),
+        candidates=candidates(
+            mission, plans, trajectory, None, e.time, reserve_delay, closed=(e.station,)
+        ),
+        failed=None,
+        states=tuple(states[d.name] for d in mission.drones),
+        cancelled=tuple(cancelled),
+        retimed=tuple(retimed),
+        closed=(e.station,),
     )
+
+
+HANDLER = Handler(apply)
