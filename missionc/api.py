@@ -177,6 +177,50 @@ def _versions() -> dict[str, str]:
     return out
 
 
+def _contingencies(
+    state: BuildState,
+    ctx: BuildContext,
+    contingencies: ContingencyMode | bool,
+    jobs: int,
+) -> tuple[str, dict[str, bytes], dict[str, object]]:
+    """The contingency table of the build: its text, the files of its verified replans
+    (under contingencies/) and the manifest's `contingencies` section."""
+    from missionc.replan import ContingencyMode
+    from missionc.replan import contingencies as contingency_table
+
+    assert state.mission and state.plan and state.trajectory
+    ctx.progress("contingencies")
+    start = time.perf_counter()
+    mode = contingencies if isinstance(contingencies, ContingencyMode) else ContingencyMode.REPLAN
+    table, files = contingency_table(
+        state.mission,
+        state.plan,
+        state.trajectory,
+        mode=mode,
+        jobs=jobs,
+        tool_version=__version__,
+    )
+    ctx.timings["contingencies"] = time.perf_counter() - start
+    return table.text(), files, table.to_json()
+
+
+def _build_results(path: str | Path, mission: str, ctx: BuildContext) -> bytes:
+    """`build_results.json`: the source, the wall time of each stage, versions and host
+    (the one file that differs between identical builds)."""
+    results = {
+        "mission": mission,
+        "source": str(Path(path).resolve()),
+        "timings_s": {k: round(v, 3) for k, v in ctx.timings.items()},
+        "versions": _versions(),
+        "host": {
+            "node": platform.node(),
+            "platform": platform.platform(),
+            "processor": platform.machine(),
+        },
+    }
+    return (json.dumps(results, indent=2, sort_keys=True) + "\n").encode()
+
+
 def build(
     path: str | Path,
     out_dir: str | Path,
@@ -193,61 +237,30 @@ def build(
     the stages, then a replan build per event of the mission file (`events`) and, with
     `contingencies` (a depth; True is the full replan), the table of drone losses the fleet
     can absorb, with each verified replan under `contingencies/`; its rows run in `jobs`
-    processes."""
+    processes. The manifest is written last, once, with the replans' and contingencies'
+    sections and the sha256 of their files."""
     ctx = BuildContext(options or BuildOptions(), progress or (lambda _m: None))
     state = run(path, ctx)
     assert state.mission is not None
-    files = dict(state.artefacts or {})
+    files = dict(state.emission.files) if state.emission is not None else {}
     files.update(_ir_files(state, emit))
     replans: list[str] = []
     warnings: list[Diagnostic] = []
-    later: dict[str, bytes] = {}  # files decided after the manifest: hashed into it below
+    later: dict[str, bytes] = {}  # files decided after the build: hashed into the manifest
     sections: dict[str, object] = {}
     if events and state.mission.events:
         extra, replans, warnings, sections["replans"] = _event_replans(state, ctx)
         later.update(extra)
     table_text = None
     if contingencies:
-        from missionc.replan import ContingencyMode
-        from missionc.replan import contingencies as contingency_table
-
-        assert state.plan and state.trajectory
-        ctx.progress("contingencies")
-        start = time.perf_counter()
-        mode = (
-            contingencies if isinstance(contingencies, ContingencyMode) else ContingencyMode.REPLAN
+        table_text, extra, sections["contingencies"] = _contingencies(
+            state, ctx, contingencies, jobs
         )
-        table, replans_files = contingency_table(
-            state.mission,
-            state.plan,
-            state.trajectory,
-            mode=mode,
-            jobs=jobs,
-            tool_version=__version__,
-        )
-        ctx.timings["contingencies"] = time.perf_counter() - start
-        table_text = table.text()
-        later.update(replans_files)
-        sections["contingencies"] = table.to_json()
-    if later or sections:
-        from missionc.emit.manifest import extend_manifest
-
-        files["manifest.json"] = extend_manifest(
-            files["manifest.json"], sections=sections, files=later
-        )
-        files.update(later)
-    results = {
-        "mission": state.mission.name,
-        "source": str(Path(path).resolve()),
-        "timings_s": {k: round(v, 3) for k, v in ctx.timings.items()},
-        "versions": _versions(),
-        "host": {
-            "node": platform.node(),
-            "platform": platform.platform(),
-            "processor": platform.machine(),
-        },
-    }
-    files["build_results.json"] = (json.dumps(results, indent=2, sort_keys=True) + "\n").encode()
+        later.update(extra)
+    if state.emission is not None:
+        files["manifest.json"] = state.emission.manifest(sections=sections, later=later)
+    files.update(later)
+    files["build_results.json"] = _build_results(path, state.mission.name, ctx)
     folder = Path(out_dir) / state.mission.name
     stale: tuple[str, ...] = ()
     if check_only:
@@ -274,7 +287,7 @@ def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path
     work). Returns (folder, summary) per event; for a folder without saved state (an
     older build) the plan is computed again and each summary ends with a note saying so."""
     from missionc.replan import parse_event, replan_files, replan_folder
-    from missionc.replan.build import check_next, read_build
+    from missionc.replan.build_folder import check_next, read_build
 
     b = read_build(build_dir)
     chain = ""

@@ -8,7 +8,8 @@ stages before it and adds its own (frozen dataclasses; nothing is changed in pla
     assign   Mission IR            → Plan IR (MILP on HiGHS)
     optimise Mission IR, Plan IR   → Trajectory IR (NLP on IPOPT)
     verify   all of the above      → Verdict (exact robustness, limits, between samples)
-    emit     all of the above      → artefact bytes by relative path
+    emit     all of the above      → Emission (artefact bytes by relative path, and the
+                                     sortie records the manifest is assembled from)
 
 Solver modules are imported inside their stage so that `missionc check` starts fast.
 """
@@ -20,7 +21,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from missionc import __version__
 from missionc.ir.mission import Formulation, Mission
@@ -28,6 +29,9 @@ from missionc.ir.plan import Plan
 from missionc.ir.stl import Spec
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
+
+if TYPE_CHECKING:
+    from missionc.emit import Emission
 
 
 @dataclass(frozen=True)
@@ -57,7 +61,7 @@ class BuildState:
     plan: Plan | None = None
     trajectory: Trajectory | None = None
     verdict: Verdict | None = None
-    artefacts: dict[str, bytes] | None = None
+    emission: Emission | None = None
 
 
 def _need(value: Any, what: str) -> Any:
@@ -112,16 +116,16 @@ def stage_verify(s: BuildState, ctx: BuildContext) -> BuildState:
 
 
 def stage_emit(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.emit import emit_artefacts
+    from missionc.emit import emit
 
-    files = emit_artefacts(
+    emission = emit(
         _need(s.mission, "the mission"),
         _need(s.plan, "the plan"),
         _need(s.trajectory, "the trajectory"),
         _need(s.verdict, "the verdict"),
         tool_version=__version__,
     )
-    return dataclasses.replace(s, artefacts=files)
+    return dataclasses.replace(s, emission=emission)
 
 
 StageFn = Callable[[BuildState, BuildContext], BuildState]

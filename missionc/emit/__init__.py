@@ -1,22 +1,28 @@
 """Emission: (Mission, Plan, Trajectory, Verdict) → artefact bytes.
 
-`emit_artefacts` returns {relative path: bytes}: per drone and sortie a QGroundControl
-`.plan` and a `QGC WPL 110` `.waypoints` file, per drone `trajectory.csv`, the fleet's
-`trajectory.mcap`, the exact plan and trajectory for replanning (`state/plan.json`,
-`state/trajectory.json`, see `missionc.ir.state`) and `manifest.json` (which records the
-sha256 of all the others). It raises `MissionError` with MC501 (the autopilot
-path breaks a safety clause), MC502 (an item the firmware rejects) or MC503 (the waypoint
-tolerance cannot be met) before anything is returned.
+`emit` returns an `Emission`: per drone and sortie a QGroundControl `.plan` and a
+`QGC WPL 110` `.waypoints` file, per drone `trajectory.csv`, the fleet's `trajectory.mcap`,
+the exact plan and trajectory for replanning (`state/plan.json`, `state/trajectory.json`,
+see `missionc.ir.state`), and the typed record of what the export made of each sortie
+(`SortieExport`) that `manifest.json` (which records the sha256 of all the others) and a
+replan's `replan.json` are assembled from. `Emission.artefacts(...)` writes the manifest,
+once, with the sections and files decided after the build (a replan, the replans of the
+mission file's events, the contingencies). `emit_artefacts` is `emit(...).artefacts()`.
+
+It raises `MissionError` with MC501 (the autopilot path breaks a safety clause), MC502 (an
+item the firmware rejects) or MC503 (the waypoint tolerance cannot be met) before anything
+is returned.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 from missionc.diagnostics import MissionError
 from missionc.emit.autopilot import build_sorties, check_flown, flown_positions, sample_fleet
 from missionc.emit.firmware import profile_for
-from missionc.emit.manifest import sortie_paths, write_manifest
+from missionc.emit.manifest import SortieExport, sortie_export, write_manifest
 from missionc.emit.mcap_log import write_mcap
 from missionc.emit.qgc_plan import write_plan
 from missionc.emit.trajectory_csv import write_trajectory_csv
@@ -27,10 +33,56 @@ from missionc.ir.state import state_files
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 
-__all__ = ["emit_artefacts"]
+__all__ = ["Emission", "SortieExport", "emit", "emit_artefacts"]
 
 
-def emit_artefacts(
+@dataclass(frozen=True)
+class Emission:
+    """What the emit stage made of a verified build: every artefact but the manifest
+    (`files`, by path relative to the output folder) and what the export made of each sortie
+    (`sorties`, by drone and index), with the IR the manifest records."""
+
+    mission: Mission
+    plan: Plan
+    trajectory: Trajectory
+    verdict: Verdict
+    files: Mapping[str, bytes]
+    sorties: Mapping[tuple[str, int], SortieExport]
+    tool_version: str
+
+    def manifest(
+        self,
+        *,
+        sections: Mapping[str, object] | None = None,
+        later: Mapping[str, bytes] | None = None,
+    ) -> bytes:
+        """`manifest.json`: the build, the top-level `sections` decided after it and the
+        sha256 of every file, `later` (written after the build, paths relative to the build
+        folder) included."""
+        return write_manifest(
+            self.mission,
+            self.plan,
+            self.trajectory,
+            self.verdict,
+            self.sorties,
+            {**self.files, **(later or {})},
+            tool_version=self.tool_version,
+            sections=sections,
+        )
+
+    def artefacts(
+        self,
+        *,
+        sections: Mapping[str, object] | None = None,
+        later: Mapping[str, bytes] | None = None,
+    ) -> dict[str, bytes]:
+        """Every file of the build folder: `files`, `later` and the manifest of both."""
+        out = {**self.files, **(later or {})}
+        out["manifest.json"] = self.manifest(sections=sections, later=later)
+        return dict(sorted(out.items()))
+
+
+def emit(
     mission: Mission,
     plan: Plan,
     trajectory: Trajectory,
@@ -40,11 +92,11 @@ def emit_artefacts(
     resume_at: float | None = None,
     notes: Sequence[tuple[float, str]] = (),
     metadata: Mapping[str, str] | None = None,
-) -> dict[str, bytes]:
-    """Every artefact of a build, keyed by its path relative to the output folder. With
-    `resume_at` (a replan's event time), the manifest says for each sortie in flight then
-    when and at which item a new upload of its mission picks it up; `notes` and `metadata` go
-    into the MCAP log (see `write_mcap`).
+) -> Emission:
+    """Every artefact of a build but the manifest, and the record of each sortie. With
+    `resume_at` (a replan's event time), each sortie in flight then records when and at which
+    item a new upload of its mission picks it up; `notes` and `metadata` go into the MCAP
+    log (see `write_mcap`).
 
     Pure: the same inputs give the same bytes. Raises `MissionError` (MC501–MC503)."""
     profile = profile_for(mission.export.firmware)
@@ -56,9 +108,14 @@ def emit_artefacts(
     diags = check_flown(mission, fleet.times, flown)
     if diags:
         raise MissionError(diags)
+    sorties = {(p.drone, s.index): s for p in plan.drones for s in p.sorties}
+    records = {
+        key: sortie_export(key[0], sorties[key], b, resume_at=resume_at, home_row=profile.home_row)
+        for key, b in sorted(builds.items())
+    }
     out: dict[str, bytes] = {}
-    for (drone, k), b in sorted(builds.items()):
-        plan_file, wpl_file = sortie_paths(drone, k)
+    for key, b in sorted(builds.items()):
+        plan_file, wpl_file = records[key].files
         out[plan_file] = write_plan(b.mission, mission.export, profile)
         out[wpl_file] = write_wpl(b.mission, profile)
     for name, s in sorted(fleet.drones.items()):
@@ -74,15 +131,31 @@ def emit_artefacts(
         metadata=metadata,
     )
     out.update(state_files(plan, trajectory))
-    out["manifest.json"] = write_manifest(
+    return Emission(
+        mission, plan, trajectory, verdict, dict(sorted(out.items())), records, tool_version
+    )
+
+
+def emit_artefacts(
+    mission: Mission,
+    plan: Plan,
+    trajectory: Trajectory,
+    verdict: Verdict,
+    *,
+    tool_version: str,
+    resume_at: float | None = None,
+    notes: Sequence[tuple[float, str]] = (),
+    metadata: Mapping[str, str] | None = None,
+) -> dict[str, bytes]:
+    """Every artefact of a build, the manifest included, keyed by its path relative to the
+    output folder (see `emit`). Raises `MissionError` (MC501–MC503)."""
+    return emit(
         mission,
         plan,
         trajectory,
         verdict,
-        builds,
-        out,
         tool_version=tool_version,
         resume_at=resume_at,
-        home_row=profile.home_row,
-    )
-    return dict(sorted(out.items()))
+        notes=notes,
+        metadata=metadata,
+    ).artefacts()

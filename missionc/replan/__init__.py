@@ -1,20 +1,22 @@
 """Event-based replanning: a drone fails or is late, a diverter fails to install, a station
 closes → a new verified build.
 
-`parse_event(text, mission) -> Event` (command-line syntax); `replan(mission, plan,
-trajectory, event) -> ReplanResult`; `replan_artefacts(result, ...) -> dict[str, bytes]`
-(for BUILD_DIR/replan/<event>/); `contingencies(mission, plan, trajectory) ->
+`parse_event(text, mission) -> Event` (command-line syntax, `missionc.ir.events.text`);
+`replan(mission, plan, trajectory, event) -> ReplanResult` (the event applied by its kind's
+handler, `replan.handlers`, the left-over targets reassigned, merged, re-optimised,
+verified); `replan_artefacts(result, ...) -> dict[str, bytes]` (for
+BUILD_DIR/replan/<event>/); `contingencies(mission, plan, trajectory) ->
 (ContingencyTable, files)` (every drone lost at every sortie boundary, replanned in full or
-checked by the assignment only);
-`load_build(build_dir)` (a build folder, or a replanned one: its events are re-applied in
-order, so events chain), `replan_files(...)`, `replan_folder(event)` for the CLI.
+checked by the assignment only); `load_build(build_dir)` (a build folder, or a replanned one:
+its events are re-applied in order, so events chain; `replan.build_folder`),
+`replan_files(...)`, `replan_folder(event)` for the CLI.
 """
 
 from __future__ import annotations
 
 from missionc.ir.events.text import event_name, parse_event
-from missionc.replan.artefacts import replan_artefacts
-from missionc.replan.build import load_build, replan_files, replan_folder
+from missionc.replan.artefacts import replan_artefacts, replan_files, replan_folder
+from missionc.replan.build_folder import load_build
 from missionc.replan.contingency import (
     ContingencyMode,
     ContingencyRow,

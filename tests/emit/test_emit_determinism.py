@@ -104,15 +104,22 @@ def test_dropping_linear_samples_keeps_the_safety_verdict() -> None:
             assert np.max(np.abs(back - path)) < 1e-6
 
 
-def test_extending_a_manifest_with_nothing_keeps_its_bytes() -> None:
-    from missionc.emit.canonical import canonical_json
-    from missionc.emit.manifest import extend_manifest
+def test_the_manifest_is_written_once_with_what_came_after_the_build() -> None:
+    import pytest
 
-    doc = {"artefacts": {"a": "0" * 64}, "plan": {"x": 1.25, "y": 1e-6, "z": [0.1, 2.0, None]}}
-    raw = canonical_json(doc, indent=2)
-    assert extend_manifest(raw) == raw
-    more = extend_manifest(raw, sections={"replans": {}}, files={"b/c.json": b"{}"})
-    assert json.loads(more)["replans"] == {} and set(json.loads(more)["artefacts"]) == {
-        "a",
-        "b/c.json",
-    }
+    from missionc.emit import emit
+
+    m, p, t, v = S.build()
+    emission = emit(m, p, t, v, tool_version="0.1.0")
+    plain = emission.artefacts()
+    assert plain == emit_artefacts(m, p, t, v, tool_version="0.1.0")
+    assert emission.manifest(sections={}, later={}) == plain["manifest.json"]
+    assert set(plain) == {*emission.files, "manifest.json"}
+    later = {"replan/x/manifest.json": b"{}"}
+    more = emission.artefacts(sections={"replans": {"x": None}}, later=later)
+    doc, before = json.loads(more["manifest.json"]), json.loads(plain["manifest.json"])
+    assert doc.pop("replans") == {"x": None}
+    assert doc["artefacts"].pop("replan/x/manifest.json") == hashlib.sha256(b"{}").hexdigest()
+    assert doc == before and more == {**plain, **later, "manifest.json": more["manifest.json"]}
+    with pytest.raises(ValueError, match="already has a section `plan`"):
+        emission.manifest(sections={"plan": {}})

@@ -10,7 +10,7 @@ import pytest
 from missionc import __version__
 from missionc.api import build
 from missionc.diagnostics import MissionError
-from missionc.replan.build import load_build, replan_files, replan_folder
+from missionc.replan import load_build, replan_files, replan_folder
 
 
 def test_build_folder_round_trip(tmp_path: Path) -> None:

@@ -31,7 +31,7 @@ from missionc.ir.events import (
 from missionc.ir.events.record import event_record
 from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY, exact_json
 from missionc.replan import parse_event, replan
-from missionc.replan.build import BuildInputs, event_from_json, read_build
+from missionc.replan.build_folder import BuildInputs, event_from_json, read_build
 
 ROOT = Path(__file__).resolve().parents[2]
 MOCKUP = ROOT / "fixtures" / "paper_mockup.yaml"

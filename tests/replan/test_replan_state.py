@@ -31,7 +31,7 @@ from missionc.ir.state import (
 )
 from missionc.ir.trajectory import SolverReport, Trajectory
 from missionc.replan import parse_event, replan_files, replan_folder
-from missionc.replan.build import load_build, read_build
+from missionc.replan.build_folder import load_build, read_build
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -39,14 +39,14 @@ BY_NAME: dict[str, type[Event]] = {kind_name(k): k for k in KINDS}
 """Each kind by its name in files."""
 
 
-class _Subject:
-    """A FieldWriter that keeps the first name an event writes."""
+class _Names:
+    """A FieldWriter that keeps the names an event writes, with what they name."""
 
     def __init__(self) -> None:
-        self.name: str | None = None
+        self.names: list[tuple[Pool, str]] = []
 
     def ref(self, pool: Pool, name: str, key: str | None = None) -> None:
-        self.name = self.name if self.name is not None else name
+        self.names.append((pool, name))
 
     def instant(self, key: str, t: float | None) -> None:
         pass
@@ -58,11 +58,20 @@ class _Subject:
         pass
 
 
+def _names(event: Event) -> list[tuple[Pool, str]]:
+    out = _Names()
+    event.write(out)
+    return out.names
+
+
 def subject(event: Event) -> str:
     """What the event is about: the first drone, target or station it names ("" if none)."""
-    out = _Subject()
-    event.write(out)
-    return out.name or ""
+    return next((name for _, name in _names(event)), "")
+
+
+def names(event: Event, pool: Pool) -> tuple[str, ...]:
+    """The drones (or targets, or stations) the event names."""
+    return tuple(name for p, name in _names(event) if p == pool)
 
 
 def explain_page(kind: str) -> str | None:
@@ -85,5 +94,6 @@ __all__ = [
     "StationClosed",
     "explain_page",
     "kind_name",
+    "names",
     "subject",
 ]

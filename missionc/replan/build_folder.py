@@ -1,5 +1,5 @@
-"""Replanning a build folder: what `missionc replan BUILD_DIR --event ...` and `missionc build`
-(for the events of the mission file, and `--contingencies`) need.
+"""Reading a build folder to replan it: what `missionc replan BUILD_DIR --event ...` and
+`missionc build` (for the events of the mission file, and `--contingencies`) start from.
 
 `read_build(build_dir)` → BuildInputs (Mission, Plan, Trajectory of a finished build, and
 where the plan came from): the mission is loaded again from the source recorded in
@@ -10,9 +10,6 @@ manifest records, or it is malformed or of another mission). A folder built befo
 state files existed (its manifest records none) falls back to computing the plan and
 trajectory again with the deterministic assign and optimise stages, and says so in `note`.
 `load_build(build_dir)` → (Mission, Plan, Trajectory), the same without the note.
-`replan_files(mission, plan, trajectory, event, ...)` → (ReplanResult, {path: bytes}), the
-paths relative to `replan_folder(event)` = `replan/<event name>` inside the build folder.
-`events_of(mission)` → the events of the mission file.
 
 A replanned build (`replan/<event>/`, or `contingencies/<event>/`, inside the build it
 replans; its manifest has a `replan` section) is read too, so that events chain: its parent
@@ -31,21 +28,20 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from collections.abc import Collection
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.ir.events import DroneDelay, DroneFailure, Event, InstallFailure
+from missionc.ir.events import Event, names
 from missionc.ir.events.record import MalformedRecord, event_from_record
 from missionc.ir.load import plan_from_data, trajectory_from_data
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.state import STATE_PLAN, STATE_TRAJECTORY
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.artefacts import replan_artefacts
-from missionc.replan.core import ReplanResult, replan
+from missionc.replan.applied import Applied
+from missionc.replan.handlers import handler_for
 from missionc.replan.merge import replanned_mission
 
 CHAIN_FOLDERS = ("replan", "contingencies")
@@ -103,22 +99,25 @@ def _read_state(
         raise _fail(f"`{folder / rel}` is not JSON ({exc})", hint) from exc
 
 
-def read_build(build_dir: str | Path) -> BuildInputs:
-    """The mission, plan and trajectory of the build in `build_dir` (see the module doc)."""
-    from missionc.syntax.load import load_mission
-
-    folder = Path(build_dir)
+def _read_manifest(folder: Path) -> tuple[dict[str, Any], dict[str, Any] | None]:
+    """The manifest of the build in `folder` and its `build_results.json` (None for a
+    replanned build, whose manifest has a `replan` section)."""
     try:
         manifest = json.loads((folder / "manifest.json").read_text())
         replanned = isinstance(manifest, dict) and "replan" in manifest
-        results = {} if replanned else json.loads((folder / "build_results.json").read_text())
+        results = None if replanned else json.loads((folder / "build_results.json").read_text())
     except (OSError, ValueError) as exc:
         raise _fail(
             f"`{folder}` is not a finished build folder ({exc})",
             "give the folder `missionc build` wrote, e.g. build/paper_mockup",
         ) from exc
-    if replanned:
-        return _read_replanned(folder, manifest)
+    return manifest, results
+
+
+def _source_mission(results: dict[str, Any], manifest: dict[str, Any]) -> Mission:
+    """The mission loaded again from the source of the build, unchanged since."""
+    from missionc.syntax.load import load_mission
+
     source = Path(results["source"])
     if not source.is_file():
         raise _fail(
@@ -132,19 +131,34 @@ def read_build(build_dir: str | Path) -> BuildInputs:
             f"the mission file `{source}` changed since the build",
             "build again before replanning",
         )
+    return mission
+
+
+def _computed_again(folder: Path, mission: Mission) -> BuildInputs:
+    """The plan and trajectory of a build without state files, computed again."""
+    from missionc.assign import assign
+    from missionc.trajectory import optimise
+
+    plan = assign(mission)
+    note = (
+        f"`{folder}` has no {STATE_PLAN} (built by an older missionc): its plan and "
+        "trajectory were computed again from the mission file; build again to replan "
+        "from the saved state"
+    )
+    return BuildInputs(mission, plan, optimise(mission, plan), False, note)
+
+
+def read_build(build_dir: str | Path) -> BuildInputs:
+    """The mission, plan and trajectory of the build in `build_dir` (see the module doc)."""
+    folder = Path(build_dir)
+    manifest, results = _read_manifest(folder)
+    if results is None:
+        return _read_replanned(folder, manifest)
+    mission = _source_mission(results, manifest)
     hashes = manifest.get("artefacts", {})
     recorded = [rel for rel in (STATE_PLAN, STATE_TRAJECTORY) if rel in hashes]
     if not recorded:
-        from missionc.assign import assign
-        from missionc.trajectory import optimise
-
-        plan = assign(mission)
-        note = (
-            f"`{folder}` has no {STATE_PLAN} (built by an older missionc): its plan and "
-            "trajectory were computed again from the mission file; build again to replan "
-            "from the saved state"
-        )
-        return BuildInputs(mission, plan, optimise(mission, plan), False, note)
+        return _computed_again(folder, mission)
     if len(recorded) == 1:
         raise _fail(
             f"the manifest of `{folder}` records {recorded[0]} but not the other state file",
@@ -203,10 +217,8 @@ def _check_verdict(
         )
 
 
-def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
-    """The inputs of the replanned build in `folder` (see the module doc)."""
-    from missionc.replan.handlers import apply_event
-
+def _parent_of(folder: Path) -> Path:
+    """The build a replanned build in `folder` replans (`<parent>/replan/<event>/`)."""
     parent = folder.parent.parent
     if folder.parent.name not in CHAIN_FOLDERS or not (parent / "manifest.json").is_file():
         raise _fail(
@@ -215,9 +227,15 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
             "replan the folder where `missionc replan` or `missionc build` wrote it, "
             "e.g. build/paper_mockup/replan/d1_lost",
         )
-    base = read_build(parent)
-    section = manifest["replan"]
-    where = f"the event in `{folder / 'manifest.json'}`"
+    return parent
+
+
+def _applied_again(
+    base: BuildInputs, section: object, where: str, parent: Path
+) -> tuple[Event, Applied]:
+    """The event the manifest's `replan` section records, applied again to its parent."""
+    from missionc.replan.handlers import apply_event
+
     event = event_from_json(
         section.get("event") if isinstance(section, dict) else None, where=where
     )
@@ -230,20 +248,25 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
             f"{first.code} {first.message}",
             _AGAIN,
         ) from None
-    recorded_time = section.get("time_s")
+    recorded_time = section.get("time_s") if isinstance(section, dict) else None
     if recorded_time != applied.time:
         raise _fail(
             f"{where}, applied again to `{parent}`, happens at {applied.time:g} s, but the "
             f"manifest records {recorded_time} s",
             _AGAIN,
         )
+    return event, applied
+
+
+def _replanned_state(
+    folder: Path, manifest: dict[str, Any], applied: Applied
+) -> tuple[Mission, Plan, Trajectory]:
+    """The mission derived from `applied` and the plan and trajectory of `folder`'s state,
+    checked against it and against the verdict the manifest records."""
     hashes = manifest.get("artefacts", {})
     missing = [rel for rel in (STATE_PLAN, STATE_TRAJECTORY) if rel not in hashes]
     if missing:
-        raise _fail(
-            f"the manifest of `{folder}` records no {' or '.join(missing)}",
-            _AGAIN,
-        )
+        raise _fail(f"the manifest of `{folder}` records no {' or '.join(missing)}", _AGAIN)
     plan = plan_from_data(
         _read_state(folder, STATE_PLAN, hashes[STATE_PLAN], _AGAIN),
         applied.mission,
@@ -257,6 +280,16 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
         where=str(folder / STATE_TRAJECTORY),
     )
     _check_verdict(folder, manifest, mission, plan, trajectory)
+    return mission, plan, trajectory
+
+
+def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
+    """The inputs of the replanned build in `folder` (see the module doc)."""
+    parent = _parent_of(folder)
+    base = read_build(parent)
+    where = f"the event in `{folder / 'manifest.json'}`"
+    event, applied = _applied_again(base, manifest["replan"], where, parent)
+    mission, plan, trajectory = _replanned_state(folder, manifest, applied)
     lost = set(base.lost) | ({applied.failed} if applied.failed else set())
     had = {s.name for s in base.mission.stations}
     sites = {s.name for s in mission.stations} - had  # a LAND_HERE landing site
@@ -274,22 +307,13 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
     )
 
 
-def _event_time(event: Event, plan: Plan) -> float | None:
-    """When `event` happens in `plan`: its time, or for an install failure given without one
-    the end of the target's hold (None when the plan has no visit of it)."""
-    if isinstance(event, InstallFailure) and event.time is None:
-        ends = [v.end for _, _, v in plan.visits() if v.target == event.target]
-        return ends[0] if ends else None
-    return event.time
-
-
 def check_next(inputs: BuildInputs, event: Event) -> None:
     """MC602 when `event` cannot follow the events the build in `inputs` was replanned
     after: it happens before the last of them, or names a drone lost in them."""
     if inputs.time is None:
         return
     last = inputs.events[-1]
-    t = _event_time(event, inputs.plan)
+    t = handler_for(event).when(event, inputs.plan)
     if t is not None and t < inputs.time:
         raise MissionError(
             [
@@ -303,58 +327,23 @@ def check_next(inputs: BuildInputs, event: Event) -> None:
                 )
             ]
         )
-    if isinstance(event, DroneFailure | DroneDelay) and event.drone in inputs.lost:
-        raise MissionError(
-            [
-                Diagnostic(
-                    "MC602",
-                    f"event `{event.name}`: drone `{event.drone}` was lost in an earlier event "
-                    f"({', '.join(e.name for e in inputs.events)}); it has no work left; "
-                    "nothing to replan",
-                    event.span,
-                    hint="name a drone that is still flying",
-                )
-            ]
-        )
+    for drone in names(event, "drone"):
+        if drone in inputs.lost:
+            raise MissionError(
+                [
+                    Diagnostic(
+                        "MC602",
+                        f"event `{event.name}`: drone `{drone}` was lost in an earlier event "
+                        f"({', '.join(e.name for e in inputs.events)}); it has no work left; "
+                        "nothing to replan",
+                        event.span,
+                        hint="name a drone that is still flying",
+                    )
+                ]
+            )
 
 
 def load_build(build_dir: str | Path) -> tuple[Mission, Plan, Trajectory]:
     """The mission, plan and trajectory of the build in `build_dir` (see `read_build`)."""
     b = read_build(build_dir)
     return b.mission, b.plan, b.trajectory
-
-
-def events_of(mission: Mission) -> tuple[Event, ...]:
-    return mission.events
-
-
-def replan_folder(event: Event) -> str:
-    """Where a replan's artefacts go, relative to the build folder: `replan/<event name>`."""
-    return f"replan/{event.name}"
-
-
-def replan_files(
-    mission: Mission,
-    plan: Plan,
-    trajectory: Trajectory,
-    event: Event,
-    *,
-    tool_version: str,
-    reserve_delay: float | None = None,
-    unavailable: Collection[str] = (),
-    closed: Collection[str] = (),
-) -> tuple[ReplanResult, dict[str, bytes]]:
-    """Replan after `event`: the result and its artefacts, paths relative to
-    `build folder / replan_folder(event)`; `unavailable` (drones lost before) and `closed`
-    (stations closed before, landing sites) as for `replan`. Raises MissionError (MC6xx,
-    MC4xx, MC5xx)."""
-    r = replan(
-        mission,
-        plan,
-        trajectory,
-        event,
-        reserve_delay=reserve_delay,
-        unavailable=unavailable,
-        closed=closed,
-    )
-    return r, replan_artefacts(r, tool_version=tool_version)
