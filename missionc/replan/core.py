@@ -5,8 +5,8 @@ the mission after the event, a Plan over the whole horizon on the same clock (th
 unchanged, unaffected drones keep their sorties, the left-over targets appended as new
 sorties of the drones that take them), a Trajectory whose prefix up to the event is the
 original one, its Verdict and a structured diff. Raises MissionError: MC601 when the fleet
-cannot absorb the event within the horizon (with the best partial plan), MC602/MC604
-(see `apply`), MC4xx when the new trajectory does not verify.
+cannot absorb the event within the horizon (with the best partial plan), MC602/MC604 (the
+event kind's handler, `replan.handlers`), MC4xx when the new trajectory does not verify.
 
 Trajectory: the drones whose plan changed are re-solved after their pin (the failed drone
 after the event; a drone given new sorties after the moment it is ready), the others held at
@@ -266,6 +266,50 @@ def replan(
     )
 
 
+def _diff(
+    mission: Mission, applied: Applied, new: Reassignment, merged: Plan, changed: Collection[str]
+) -> ReplanDiff:
+    """What the replan changed: the targets that moved, the sorties cancelled, added and
+    retimed, and the drones whose trajectory is the original one (not in `changed`)."""
+    added = tuple(
+        (p.drone, s.index)
+        for p in merged.drones
+        for s in p.sorties
+        if any(s.takeoff == x.takeoff for x in new.of(p.drone))
+    )
+    to = {v.target: name for name, extra in new.sorties for s in extra for v in s.visits}
+    return ReplanDiff(
+        reassigned=tuple((q, a, to[q]) for q, a in applied.origin if to[q] != a),
+        cancelled=applied.cancelled,
+        added=added,
+        retimed=applied.retimed,
+        unchanged=tuple(d.name for d in mission.drones if d.name not in changed),
+    )
+
+
+def _reoptimised(
+    mission: Mission,
+    merged: Plan,
+    plan: Plan,
+    trajectory: Trajectory,
+    applied: Applied,
+    settings: TrajectorySettings | None,
+) -> tuple[Trajectory, dict[str, int]]:
+    """The trajectory of the merged plan, the changed drones re-solved after their pins
+    (every drone from the event on, if that misses ε), and those pins."""
+    from missionc.trajectory.prefix import optimise_with_prefix
+
+    period = mission.timing.period
+    k0 = _index(applied.t_pin, period)
+    pins = _pins(plan, merged, applied.time, k0, period)
+    moving = set(pins) | {p.drone for p in merged.drones if p.sorties}
+    fallback = {d: k0 for d in sorted(moving)}
+    traj = optimise_with_prefix(
+        mission, merged, trajectory, pins, fallback_pin=fallback, settings=settings
+    )
+    return traj, pins
+
+
 def complete_replan(
     plan: Plan,
     trajectory: Trajectory,
@@ -278,57 +322,26 @@ def complete_replan(
     assign_seconds: float = 0.0,
 ) -> ReplanResult:
     """The rest of `replan` once the event is applied and its targets reassigned (`new`
-    complete): merge, re-optimise the changed drones after their pins, verify."""
-    from missionc.trajectory.prefix import optimise_with_prefix
+    complete): merge (the event kind's handler), re-optimise the changed drones after their
+    pins, verify."""
     from missionc.verify import require_verified
+    from missionc.verify import verify as run_verify
 
     t0 = time.perf_counter() - assign_seconds
     secs: dict[str, float] = {"assign": assign_seconds}
-    event = applied.event
-    plan2 = handler_for(event).merge(applied.mission, applied, new, plan)
+    plan2 = handler_for(applied.event).merge(applied.mission, applied, new, plan)
     m2 = replanned_mission(applied, plan2)
-    period = m2.timing.period
-    k0 = _index(applied.t_pin, period)
-    pins = _pins(plan, plan2, applied.time, k0, period)
-    moving = set(pins) | {p.drone for p in plan2.drones if p.sorties}
-    fallback = {d: k0 for d in sorted(moving)}
     t1 = time.perf_counter()
-    traj2 = optimise_with_prefix(
-        m2, plan2, trajectory, pins, fallback_pin=fallback, settings=settings
-    )
+    traj2, pins = _reoptimised(m2, plan2, plan, trajectory, applied, settings)
     secs["optimise"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    if verify:
-        verdict = require_verified(m2, plan2, traj2)
-    else:
-        from missionc.verify import verify as run_verify
-
-        verdict = run_verify(m2, plan2, traj2)
+    verdict = (require_verified if verify else run_verify)(m2, plan2, traj2)
     secs["verify"] = time.perf_counter() - t2
-    added = tuple(
-        (p.drone, s.index)
-        for p in plan2.drones
-        for s in p.sorties
-        if any(s.takeoff == x.takeoff for x in new.of(p.drone))
-    )
-    to: dict[str, str] = {}
-    for name, extra in new.sorties:
-        for s in extra:
-            for v in s.visits:
-                to[v.target] = name
-    reassigned = tuple((q, a, to[q]) for q, a in applied.origin if to[q] != a)
-    changed = set(pins)
-    diff = ReplanDiff(
-        reassigned=reassigned,
-        cancelled=applied.cancelled,
-        added=added,
-        retimed=applied.retimed,
-        unchanged=tuple(d.name for d in m2.drones if d.name not in changed),
-    )
+    diff = _diff(m2, applied, new, plan2, set(pins))
     secs["total"] = time.perf_counter() - t0
     lost = set(unavailable) | ({applied.failed} if applied.failed else set())
     return ReplanResult(
-        event,
+        applied.event,
         applied.time,
         m2,
         plan2,
