@@ -11,6 +11,7 @@ import tempfile
 
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
+from missionc.ir.plan_json import sortie_json
 
 DECIMALS = 6
 
@@ -26,30 +27,22 @@ def _sorted(d: Json) -> Json:
     return {k: d[k] for k in sorted(d)}
 
 
+def _rounded(value: object) -> object:
+    """`value` with every float rounded to `DECIMALS` and every dict's keys sorted."""
+    if isinstance(value, float):
+        return _f(value)
+    if isinstance(value, dict):
+        return {k: _rounded(value[k]) for k in sorted(value)}
+    if isinstance(value, list):
+        return [_rounded(x) for x in value]
+    return value
+
+
 def plan_to_json(plan: Plan) -> Json:
     """Canonical dict of a plan: same plan, same bytes under json.dumps(sort_keys=True)."""
     drones = []
     for p in plan.drones:
-        sorties = []
-        for s in p.sorties:
-            visits = [
-                _sorted({"target": v.target, "start": _f(v.start), "end": _f(v.end)})
-                for v in s.visits
-            ]
-            sorties.append(
-                _sorted(
-                    {
-                        "index": s.index,
-                        "start_station": s.start_station,
-                        "end_station": s.end_station,
-                        "takeoff": _f(s.takeoff),
-                        "land": _f(s.land),
-                        "refill_end": _f(s.refill_end),
-                        "length": _f(s.length),
-                        "visits": visits,
-                    }
-                )
-            )
+        sorties = [_rounded(sortie_json(s)) for s in p.sorties]
         drones.append(
             _sorted(
                 {

@@ -25,6 +25,7 @@ from missionc.emit.autopilot import SortieBuild
 from missionc.emit.canonical import canonical_json
 from missionc.ir.mission import Export, Mission
 from missionc.ir.plan import DronePlan, Plan, Sortie
+from missionc.ir.plan_json import sortie_json
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 
@@ -117,15 +118,8 @@ def _export_entry(x: SortieExport | None) -> Json | None:
 def _sortie_entry(drone: str, s: Sortie, x: SortieExport | None) -> Json:
     plan_file, wpl_file = sortie_paths(drone, s.index)
     return {
-        "index": s.index,
-        "start_station": s.start_station,
-        "end_station": s.end_station,
-        "takeoff": s.takeoff,
-        "land": s.land,
-        "refill_end": s.refill_end,
-        "length": s.length,
+        **sortie_json(s),
         "targets": list(s.targets),
-        "visits": [{"target": v.target, "start": v.start, "end": v.end} for v in s.visits],
         "files": {"plan": plan_file, "waypoints": wpl_file},
         "export": _export_entry(x),
     }

@@ -19,6 +19,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from missionc.ir.plan import Plan
+from missionc.ir.plan_json import sortie_json
 from missionc.ir.trajectory import Trajectory
 
 STATE_PLAN = "state/plan.json"
@@ -54,22 +55,7 @@ def plan_data(plan: Plan) -> Json:
                 "drone": p.drone,
                 "start_station": p.start_station,
                 "final_station": p.final_station,
-                "sorties": [
-                    {
-                        "drone": s.drone,
-                        "index": s.index,
-                        "start_station": s.start_station,
-                        "end_station": s.end_station,
-                        "takeoff": s.takeoff,
-                        "land": s.land,
-                        "refill_end": s.refill_end,
-                        "length": s.length,
-                        "visits": [
-                            {"target": v.target, "start": v.start, "end": v.end} for v in s.visits
-                        ],
-                    }
-                    for s in p.sorties
-                ],
+                "sorties": [{"drone": s.drone, **sortie_json(s)} for s in p.sorties],
             }
             for p in plan.drones
         ],
