@@ -100,7 +100,7 @@ class PayloadCmp:
     value: float
 
 
-class EventKind(enum.Enum):
+class PlanEventKind(enum.Enum):
     """Discrete plan events at sample k, read from the payload signal between k and k + 1:
     INSTALL payload(k+1) = payload(k) − 1; REFILL payload(k+1) > payload(k);
     DONE t_k ≥ the drone's final landing (its last sortie is over)."""
@@ -113,7 +113,7 @@ class EventKind(enum.Enum):
 @dataclass(frozen=True, slots=True)
 class PlanEvent:
     drone: str
-    kind: EventKind
+    kind: PlanEventKind
 
 
 @dataclass(frozen=True, slots=True)

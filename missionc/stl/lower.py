@@ -22,7 +22,6 @@ from missionc.ir.stl import (
     ClauseKind,
     Const,
     Distance,
-    EventKind,
     Eventually,
     InBox,
     Interval,
@@ -32,6 +31,7 @@ from missionc.ir.stl import (
     OutBox,
     PayloadCmp,
     PlanEvent,
+    PlanEventKind,
     SExpr,
     Sig,
     Spec,
@@ -117,7 +117,7 @@ def lower(mission: Mission) -> Spec:
             hold = _always(
                 0.0, t_ins, And((PayloadCmp(d.name, CmpOp.GT, 0.0), InBox(d.name, q.box, q.name)))
             )
-            drop = Eventually(Interval(t_ins, t_ins), PlanEvent(d.name, EventKind.INSTALL))
+            drop = Eventually(Interval(t_ins, t_ins), PlanEvent(d.name, PlanEventKind.INSTALL))
             options.append(And((hold, drop)))
         body = options[0] if len(options) == 1 else Or(tuple(options))
         clauses.append(
@@ -132,7 +132,7 @@ def lower(mission: Mission) -> Spec:
     for d in mission.drones:
         parts: list[StlFormula] = []
         if mission.stations and t_n >= t_rs:
-            refill = Eventually(Interval(t_rs, t_rs), PlanEvent(d.name, EventKind.REFILL))
+            refill = Eventually(Interval(t_rs, t_rs), PlanEvent(d.name, PlanEventKind.REFILL))
             parts.append(_always(0.0, t_n - t_rs, Or((Not(refill), _station_hold(mission, d)))))
         parts.append(_always(0.0, t_n, PayloadCmp(d.name, CmpOp.GE, 0.0)))
         clauses.append(
@@ -146,7 +146,7 @@ def lower(mission: Mission) -> Spec:
         )
     for d in mission.drones:
         box, name = _home(mission, d)
-        done = PlanEvent(d.name, EventKind.DONE)
+        done = PlanEvent(d.name, PlanEventKind.DONE)
         clauses.append(
             Clause(
                 f"hm[{d.name}]",

@@ -16,12 +16,12 @@ from missionc.ir.stl import (
     Compare,
     Const,
     Distance,
-    EventKind,
     InBox,
     Num,
     OutBox,
     PayloadCmp,
     PlanEvent,
+    PlanEventKind,
     SExpr,
     Sig,
     StlFormula,
@@ -144,12 +144,12 @@ class Sampler:
         return hit
 
     def _event_dense(self, f: PlanEvent) -> FloatArray:
-        if f.kind is EventKind.DONE:
+        if f.kind is PlanEventKind.DONE:
             t = self.s.times
             return _bool(t >= self.s.finish.get(f.drone, 0.0) - 1e-9 * max(1.0, float(t[-1])))
         pay = self.s.payload_of(f.drone)
         nxt = np.append(pay[1:], pay[-1])
-        if f.kind is EventKind.INSTALL:
+        if f.kind is PlanEventKind.INSTALL:
             mask = nxt == pay - 1.0
         else:
             mask = nxt > pay

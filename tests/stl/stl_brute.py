@@ -16,7 +16,6 @@ from missionc.ir.stl import (
     Compare,
     Const,
     Distance,
-    EventKind,
     Eventually,
     InBox,
     Interval,
@@ -26,6 +25,7 @@ from missionc.ir.stl import (
     OutBox,
     PayloadCmp,
     PlanEvent,
+    PlanEventKind,
     SExpr,
     Sig,
     StlFormula,
@@ -82,11 +82,11 @@ def rho(f: StlFormula, s: Signals, k: int) -> float:
         return INF if cmp(f.op, float(s.payload[f.drone][k]), f.value) else -INF
     if isinstance(f, PlanEvent):
         pay = s.payload[f.drone]
-        if f.kind is EventKind.DONE:
+        if f.kind is PlanEventKind.DONE:
             return INF if s.times[k] >= s.finish.get(f.drone, 0.0) - 1e-9 else -INF
         if k + 1 >= n:
             return -INF
-        if f.kind is EventKind.INSTALL:
+        if f.kind is PlanEventKind.INSTALL:
             return INF if pay[k + 1] == pay[k] - 1 else -INF
         return INF if pay[k + 1] > pay[k] else -INF
     if isinstance(f, Not):
@@ -148,7 +148,7 @@ def random_formula(r: random.Random, depth: int, ts: float = 0.5) -> StlFormula:
         if kind == 4:
             return PayloadCmp(d, r.choice(list(CmpOp)), float(r.randrange(3)))
         if kind == 5:
-            return PlanEvent(d, r.choice(list(EventKind)))
+            return PlanEvent(d, r.choice(list(PlanEventKind)))
         return Const(r.random() < 0.5)
 
     if depth == 0 or r.random() < 0.2:
