@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import re
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -80,8 +81,51 @@ def _bare(e: Event) -> Event:
 def test_every_kind_is_registered_once_by_its_name() -> None:
     assert [kind_name(k) for k in KINDS] == list(BY_NAME)
     assert set(BY_NAME) == {"drone_failure", "install_failure", "station_closed", "drone_delay"}
+    surfaces = {"__init__", "fields", "text", "record"}
+    modules = {p.stem for p in Path("missionc/ir/events").glob("*.py")} - surfaces
+    assert modules == set(BY_NAME)  # a kind's module that is not in KINDS is never read
     for k in KINDS:
+        assert k.__module__ == f"missionc.ir.events.{kind_name(k)}"
         assert k.SYNTAX and all(isinstance(form, str) for form in k.SYNTAX)
+
+
+class _Keys:
+    """A FieldReader that notes the keys a kind reads, and which it needs."""
+
+    def __init__(self) -> None:
+        self.keys: dict[str, bool] = {}
+
+    def ref(self, pool: str, key: str | None = None) -> str:
+        self.keys[key or pool] = True
+        return "x"
+
+    def instant(self, key: str) -> float:
+        self.keys[key] = True
+        return 1.0
+
+    def optional_instant(self, key: str) -> float | None:
+        self.keys[key] = False
+        return None
+
+    def duration(self, key: str) -> float:
+        self.keys[key] = True
+        return 1.0
+
+    def choice(self, key: str, default: Any) -> Any:
+        self.keys[key] = False
+        return default
+
+
+def test_every_kind_reads_the_fields_its_schema_entry_lists() -> None:
+    schema = load_schema()["$defs"]
+    for k, cls in BY_NAME.items():
+        keys = _Keys()
+        cls.read("e", keys)
+        entry = schema[f"event_{k}"]
+        assert set(entry["properties"]) == {"name", "kind", *keys.keys}, k
+        assert set(entry["required"]) == {"name", "kind", *(x for x, y in keys.keys.items() if y)}
+        for form in cls.SYNTAX:  # every <key> of a form is a field the kind reads
+            assert {t.strip("[]<>") for t in form.split() if "<" in t} <= set(keys.keys), form
 
 
 def test_the_mission_file_the_command_line_and_the_record_agree() -> None:
@@ -99,6 +143,7 @@ def test_the_mission_file_the_command_line_and_the_record_agree() -> None:
 
 def test_every_record_has_the_manifest_layout() -> None:
     schema = load_schema("manifest.schema.json")["$defs"]["event"]
+    assert schema["properties"]["kind"]["enum"] == list(BY_NAME)
     for _, _, e in CASES:
         record = event_record(e)
         assert set(record) == set(schema["properties"]) == set(schema["required"])
