@@ -226,3 +226,13 @@ def test_every_kind_has_a_handler_of_its_own_module() -> None:
     for k, h in HANDLERS.items():
         assert h.apply.__module__ == f"missionc.replan.handlers.{kind_name(k)}"
         assert Path(f"missionc/replan/handlers/{kind_name(k)}.py").is_file()
+
+
+def test_the_hint_shows_every_form_with_its_choices() -> None:
+    from missionc.ir.events.text import SYNTAX, forms
+
+    assert forms(DroneFailure) == [
+        "<drone> fails at <time> [land_here|land_at_station]",
+        "drone_failure <drone> <time> [land_here|land_at_station]",
+    ]
+    assert all(f"`{form}`" in SYNTAX for k in KINDS for form in forms(k))

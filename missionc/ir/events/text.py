@@ -2,10 +2,11 @@
 
 Words are separated by spaces; a time is seconds on the mission clock (`48`, `48s` or
 `48 s`); names are those of the mission file. The forms are each kind's `SYNTAX`
-(`<key>` a word, `[<key>]` an optional last word, other words literal):
+(`<key>` a word, `[<key>]` an optional last word, other words literal; a choice is shown
+with its values):
 
-    <drone> fails at <time> [<mode>]          (mode: land_here | land_at_station)
-    drone_failure <drone> <time> [<mode>]
+    <drone> fails at <time> [land_here|land_at_station]
+    drone_failure <drone> <time> [land_here|land_at_station]
     install_failure <target> [<time>]        (default time: the end of its hold)
     station_closed <station> <time>
     drone_delay <drone> <time> <delay>
@@ -30,7 +31,45 @@ from missionc.ir.span import Span
 ORIGIN = "--event"
 """The file name of a command-line event's spans (`--event:1:COL`)."""
 
-SYNTAX = ", ".join(f"`{form}`" for kind in KINDS for form in kind.SYNTAX)
+
+class _Choices:
+    """A FieldReader that notes the values of each choice a kind reads (placeholders for the
+    rest)."""
+
+    def __init__(self) -> None:
+        self.values: dict[str, list[str]] = {}
+
+    def ref(self, pool: Pool, key: str | None = None) -> str:
+        return ""
+
+    def instant(self, key: str) -> float:
+        return 0.0
+
+    def optional_instant(self, key: str) -> float | None:
+        return None
+
+    def duration(self, key: str) -> float:
+        return 0.0
+
+    def choice(self, key: str, default: C) -> C:
+        self.values[key] = [str(v.value) for v in type(default)]
+        return default
+
+
+def forms(kind: type[Event]) -> list[str]:
+    """The command-line forms of a kind as a person reads them: a choice's values in place of
+    its `<key>` (`[land_here|land_at_station]`)."""
+    probe = _Choices()
+    kind.read("", probe)
+    out = []
+    for form in kind.SYNTAX:
+        for key, values in probe.values.items():
+            form = form.replace(f"<{key}>", "|".join(values))
+        out.append(form)
+    return out
+
+
+SYNTAX = ", ".join(f"`{form}`" for kind in KINDS for form in forms(kind))
 """Every form, for hints."""
 
 _NUM = re.compile(r"^(\d+(?:\.\d*)?|\.\d+)(?:s)?$")
