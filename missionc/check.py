@@ -601,7 +601,7 @@ def _export(c: _Ctx, d: dict[str, Any]) -> ExportOptions:
 class _EventNode:
     """The FieldReader of an event's mapping in the mission file (MC102 a field its kind
     needs is missing, MC201 an unknown name, MC103 a quantity, MC208 a time outside the
-    horizon); `ok` is False once a field is at fault."""
+    horizon, MC214 a negative duration); `ok` is False once a field is at fault."""
 
     def __init__(
         self,
@@ -661,7 +661,16 @@ class _EventNode:
     def duration(self, key: str) -> float:
         if not self._given(key):
             return 0.0
-        return self.c.q(self.data[key], Dim.TIME, (*self.path, key))
+        seconds = self.c.q(self.data[key], Dim.TIME, (*self.path, key))
+        if seconds < 0:
+            self.c.sink.error(
+                "MC214",
+                f"the {key} of event `{self.data['name']}` must not be negative",
+                self.c.span((*self.path, key)),
+                hint=f"a {key} is seconds, 0 or more",
+            )
+            self.ok = False
+        return seconds
 
     def choice(self, key: str, default: C) -> C:
         return type(default)(self.data.get(key, default.value))

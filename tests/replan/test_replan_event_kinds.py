@@ -187,6 +187,7 @@ def test_a_field_the_kind_does_not_take_or_needs_is_mc102(fields: str, message: 
         ("kind: install_failure, target: nowhere", "MC201"),
         ("kind: drone_delay, drone: d1, time: 500, delay: 5", "MC208"),
         ("kind: install_failure, target: s01_sw_03, time: 500", "MC208"),
+        ("kind: drone_delay, drone: d1, time: 10, delay: -5 s", "MC214"),
     ],
 )
 def test_a_name_or_time_the_mission_has_not_is_an_error(fields: str, code: str) -> None:

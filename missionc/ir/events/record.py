@@ -12,6 +12,7 @@ its hold) is written -1. `event_from_record(event_record(e)) == e` but for the s
 from __future__ import annotations
 
 import enum
+import math
 from typing import Any
 
 from missionc.ir.events import BY_NAME, Event, Pool, kind_name
@@ -79,6 +80,8 @@ class _Reader:
         value = self._get(key)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise MalformedRecord(f"a {key} that is not a number")
+        if not math.isfinite(value):
+            raise MalformedRecord(f"a {key} that is not finite")
         return float(value)
 
     def instant(self, key: str) -> float:
