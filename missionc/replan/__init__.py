@@ -23,7 +23,7 @@ from missionc.replan.contingency import (
     ContingencyTable,
     contingencies,
 )
-from missionc.replan.core import ReplanDiff, ReplanResult, absorb, replan
+from missionc.replan.replanner import ReplanDiff, ReplanResult, absorb, replan
 
 __all__ = [
     "ContingencyMode",

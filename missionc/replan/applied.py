@@ -20,8 +20,8 @@ from missionc.ir.events import Event
 from missionc.ir.mission import DroneRole, Mission, Vec3
 from missionc.ir.plan import DronePlan, Sortie
 from missionc.ir.trajectory import Trajectory
+from missionc.replan.fleet_state import DroneState, ceil_period, position_at
 from missionc.replan.reassign import Candidate
-from missionc.replan.state import DroneState, ceil_period, position_at
 from missionc.trajectory.guess import obstacle_set
 from missionc.trajectory.windows import landing_spot
 

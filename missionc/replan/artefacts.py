@@ -27,7 +27,7 @@ from missionc.ir.events.record import event_record
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.core import ReplanResult, replan
+from missionc.replan.replanner import ReplanResult, replan
 
 MANIFEST_KEYS = ("event", "time_s", "left_over", "diff", "upload", "already_flown", "in_flight")
 """The keys of replan.json that the manifest's `replan` section repeats."""

@@ -31,8 +31,8 @@ from missionc.ir.events import DroneFailure, FailureMode
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.core import absorb, complete_replan
 from missionc.replan.handlers import apply_event
+from missionc.replan.replanner import absorb, complete_replan
 
 FOLDER = "contingencies"
 """Where the replans of the table go, inside the build folder."""

@@ -18,8 +18,8 @@ from missionc.ir.mission import Mission
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, with_homes
+from missionc.replan.fleet_state import ceil_period, fleet_state
 from missionc.replan.handler import Handler
-from missionc.replan.state import ceil_period, fleet_state
 
 
 def _shifted(s: Sortie, t: float, dt: float) -> Sortie:

@@ -16,8 +16,8 @@ from missionc.ir.mission import Mission
 from missionc.ir.plan import DronePlan, Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates
+from missionc.replan.fleet_state import fleet_state
 from missionc.replan.handler import Handler
-from missionc.replan.state import fleet_state
 
 
 def _without_visit(p: DronePlan, index: int, target: str) -> DronePlan:

@@ -26,8 +26,8 @@ from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
+from missionc.replan.fleet_state import DroneState, ceil_period, fleet_state, position_at
 from missionc.replan.handler import Handler
-from missionc.replan.state import DroneState, ceil_period, fleet_state, position_at
 from missionc.trajectory.windows import flare_periods, landing_spot
 
 SLACK_PERIODS = 4
