@@ -16,11 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from missionc.assign.legs import detour
-from missionc.ir.mission import DroneRole, Event, Mission, Vec3
+from missionc.ir.events import Event
+from missionc.ir.mission import DroneRole, Mission, Vec3
 from missionc.ir.plan import DronePlan, Sortie
 from missionc.ir.trajectory import Trajectory
+from missionc.replan.fleet_state import DroneState, ceil_period, position_at
 from missionc.replan.reassign import Candidate
-from missionc.replan.state import DroneState, ceil_period, position_at
 from missionc.trajectory.guess import obstacle_set
 from missionc.vehicle.legtime import axis_time
 from missionc.vehicle.takeoff_landing import landing_spot
@@ -35,8 +36,9 @@ class Applied:
     `targets` the targets to reassign, `origin` (target, drone that had it) for each;
     `candidates` the drones that can take them; `failed` the drone lost (if any); `closed`
     the stations no new sortie may use; `cancelled` (drone, sortie index) and `retimed`
-    (drone, sortie index, old landing, new landing); `t_pin` the waypoint time up to which
-    every trajectory is kept."""
+    (drone, sortie index, old landing, new landing); `rewritten` the drone whose own plan
+    the event rewrote (the failed or delayed one: a wider reassignment leaves it as it is);
+    `t_pin` the waypoint time up to which every trajectory is kept."""
 
     event: Event
     time: float
@@ -50,6 +52,7 @@ class Applied:
     cancelled: tuple[tuple[str, int], ...]
     retimed: tuple[tuple[str, int, float, float], ...]
     closed: tuple[str, ...] = ()
+    rewritten: str | None = None
 
     @property
     def t_pin(self) -> float:

@@ -21,7 +21,7 @@ from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import SolverReport, Trajectory
 from missionc.replan import parse_event, replan_files, replan_folder
-from missionc.replan.build import load_build, read_build
+from missionc.replan.build_folder import load_build, read_build
 from missionc.review.views import review_files
 from missionc.statefiles.read import plan_from_data, trajectory_from_data
 from missionc.statefiles.write import (

@@ -5,8 +5,8 @@ the mission after the event, a Plan over the whole horizon on the same clock (th
 unchanged, unaffected drones keep their sorties, the left-over targets appended as new
 sorties of the drones that take them), a Trajectory whose prefix up to the event is the
 original one, its Verdict and a structured diff. Raises MissionError: MC601 when the fleet
-cannot absorb the event within the horizon (with the best partial plan), MC602/MC604
-(see `apply`), MC4xx when the new trajectory does not verify.
+cannot absorb the event within the horizon (with the best partial plan), MC602/MC604 (the
+event kind's handler, `replan.handlers`), MC4xx when the new trajectory does not verify.
 
 Trajectory: the drones whose plan changed are re-solved after their pin (the failed drone
 after the event; a drone given new sorties after the moment it is ready), the others held at
@@ -16,20 +16,21 @@ their original trajectory; if that misses ε, every drone is re-solved from the 
 from __future__ import annotations
 
 import dataclasses
-import math
 import time
 from collections.abc import Collection
 from dataclasses import dataclass
 
 from missionc.diagnostics import Diagnostic, MissionError
-from missionc.ir.mission import Event, Mission, ObjectiveKind
-from missionc.ir.plan import DronePlan, Plan, Sortie
+from missionc.ir.events import Event
+from missionc.ir.mission import Mission
+from missionc.ir.plan import Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 from missionc.replan.applied import Applied
-from missionc.replan.apply import apply_event, repool
-from missionc.replan.closure import without_stations
-from missionc.replan.reassign import Reassignment, reassign
+from missionc.replan.handlers import apply_event, handler_for
+from missionc.replan.merge import replanned_mission
+from missionc.replan.reassign import Reassignment, reassign, without_stations
+from missionc.replan.repool import repool
 from missionc.trajectory.settings import TrajectorySettings
 
 
@@ -76,7 +77,7 @@ class ReplanResult:
     def summary(self) -> str:
         """A few lines for the terminal: the event, what changed, the new verdict."""
         e, d = self.event, self.diff
-        lines = [f"event `{e.name}` ({e.kind.value}) at {self.time:g} s"]
+        lines = [f"event `{e.name}` ({e.kind}) at {self.time:g} s"]
         if d.reassigned:
             moves = ", ".join(f"{q} {a}->{b}" for q, a, b in d.reassigned)
             lines.append(f"  reassigned: {moves}")
@@ -100,46 +101,6 @@ class ReplanResult:
 
 def _index(t: float, period: float) -> int:
     return round(t / period)
-
-
-def merge(mission: Mission, applied: Applied, new: Reassignment, base: Plan) -> Plan:
-    """The kept plans with the new sorties appended (indices continued, the previous last
-    sortie given its refill), as a Plan over the whole horizon."""
-    timing = mission.timing
-    refill = math.ceil(timing.t_refill / timing.period - 1e-9) * timing.period
-    plans: list[DronePlan] = []
-    for dp in applied.kept:
-        extra = new.of(dp.drone)
-        sorties: list[Sortie] = list(dp.sorties)
-        if extra:
-            if sorties:
-                last = sorties[-1]
-                sorties[-1] = dataclasses.replace(last, refill_end=last.land + refill)
-            base_index = len(sorties)
-            sorties += [dataclasses.replace(s, index=base_index + i) for i, s in enumerate(extra)]
-            final = extra[-1].end_station
-        else:
-            final = sorties[-1].end_station if sorties else dp.final_station
-        plans.append(DronePlan(dp.drone, dp.start_station, final, tuple(sorties)))
-    order = {d.name: i for i, d in enumerate(mission.drones)}
-    plans.sort(key=lambda p: order.get(p.drone, len(order)))
-    makespan = max((p.finish for p in plans), default=0.0)
-    total = float(sum(p.length for p in plans))
-    kept_finish = max((p.finish for p in applied.kept), default=0.0)
-    objective = makespan if mission.objective.kind is ObjectiveKind.MAKESPAN else total
-    bound = kept_finish if mission.objective.kind is ObjectiveKind.MAKESPAN else 0.0
-    bound = min(bound, objective)
-    return Plan(
-        mission=mission.name,
-        objective_kind=mission.objective.kind,
-        objective=objective,
-        bound=bound,
-        gap=max(0.0, (objective - bound) / max(abs(objective), 1e-9)),
-        status=base.status,
-        drones=tuple(plans),
-        total_distance=total,
-        makespan=makespan,
-    )
 
 
 def absorb(
@@ -190,27 +151,6 @@ def absorb(
     if broad is not None and len(broad.unplaced) < len(narrow.unplaced):
         return pooled, broad
     return applied, narrow
-
-
-def replanned_mission(applied: Applied, plan: Plan) -> Mission:
-    """The mission of the build replanned after `applied.event` with `plan` (its Plan over
-    the whole horizon): the mission as the event leaves it (`apply_event`: a LAND_HERE
-    landing site, a failed drone's new home), and every drone whose `plan` now ends at
-    another station than its home ending its day there. `replan` and the reading of a
-    replanned build folder both use it, so the two give the same Mission."""
-    return _homes(applied.mission, plan)
-
-
-def _homes(mission: Mission, plan: Plan) -> Mission:
-    """A drone whose plan now ends at another station than its home ends its day there."""
-    ends = {p.drone: p.sorties[-1].end_station for p in plan.drones if p.sorties}
-    drones = tuple(
-        dataclasses.replace(d, home=ends[d.name])
-        if d.name in ends and mission.home_box(d) != mission.station(ends[d.name]).box
-        else d
-        for d in mission.drones
-    )
-    return dataclasses.replace(mission, drones=drones)
 
 
 def _same(a: Sortie, b: Sortie) -> bool:
@@ -326,6 +266,50 @@ def replan(
     )
 
 
+def _diff(
+    mission: Mission, applied: Applied, new: Reassignment, merged: Plan, changed: Collection[str]
+) -> ReplanDiff:
+    """What the replan changed: the targets that moved, the sorties cancelled, added and
+    retimed, and the drones whose trajectory is the original one (not in `changed`)."""
+    added = tuple(
+        (p.drone, s.index)
+        for p in merged.drones
+        for s in p.sorties
+        if any(s.takeoff == x.takeoff for x in new.of(p.drone))
+    )
+    to = {v.target: name for name, extra in new.sorties for s in extra for v in s.visits}
+    return ReplanDiff(
+        reassigned=tuple((q, a, to[q]) for q, a in applied.origin if to[q] != a),
+        cancelled=applied.cancelled,
+        added=added,
+        retimed=applied.retimed,
+        unchanged=tuple(d.name for d in mission.drones if d.name not in changed),
+    )
+
+
+def _reoptimised(
+    mission: Mission,
+    merged: Plan,
+    plan: Plan,
+    trajectory: Trajectory,
+    applied: Applied,
+    settings: TrajectorySettings | None,
+) -> tuple[Trajectory, dict[str, int]]:
+    """The trajectory of the merged plan, the changed drones re-solved after their pins
+    (every drone from the event on, if that misses ε), and those pins."""
+    from missionc.trajectory.prefix import optimise_with_prefix
+
+    period = mission.timing.period
+    k0 = _index(applied.t_pin, period)
+    pins = _pins(plan, merged, applied.time, k0, period)
+    moving = set(pins) | {p.drone for p in merged.drones if p.sorties}
+    fallback = {d: k0 for d in sorted(moving)}
+    traj = optimise_with_prefix(
+        mission, merged, trajectory, pins, fallback_pin=fallback, settings=settings
+    )
+    return traj, pins
+
+
 def complete_replan(
     plan: Plan,
     trajectory: Trajectory,
@@ -338,57 +322,26 @@ def complete_replan(
     assign_seconds: float = 0.0,
 ) -> ReplanResult:
     """The rest of `replan` once the event is applied and its targets reassigned (`new`
-    complete): merge, re-optimise the changed drones after their pins, verify."""
-    from missionc.trajectory.prefix import optimise_with_prefix
+    complete): merge (the event kind's handler), re-optimise the changed drones after their
+    pins, verify."""
     from missionc.verify import require_verified
+    from missionc.verify import verify as run_verify
 
     t0 = time.perf_counter() - assign_seconds
     secs: dict[str, float] = {"assign": assign_seconds}
-    event = applied.event
-    plan2 = merge(applied.mission, applied, new, plan)
+    plan2 = handler_for(applied.event).merge(applied.mission, applied, new, plan)
     m2 = replanned_mission(applied, plan2)
-    period = m2.timing.period
-    k0 = _index(applied.t_pin, period)
-    pins = _pins(plan, plan2, applied.time, k0, period)
-    moving = set(pins) | {p.drone for p in plan2.drones if p.sorties}
-    fallback = {d: k0 for d in sorted(moving)}
     t1 = time.perf_counter()
-    traj2 = optimise_with_prefix(
-        m2, plan2, trajectory, pins, fallback_pin=fallback, settings=settings
-    )
+    traj2, pins = _reoptimised(m2, plan2, plan, trajectory, applied, settings)
     secs["optimise"] = time.perf_counter() - t1
     t2 = time.perf_counter()
-    if verify:
-        verdict = require_verified(m2, plan2, traj2)
-    else:
-        from missionc.verify import verify as run_verify
-
-        verdict = run_verify(m2, plan2, traj2)
+    verdict = (require_verified if verify else run_verify)(m2, plan2, traj2)
     secs["verify"] = time.perf_counter() - t2
-    added = tuple(
-        (p.drone, s.index)
-        for p in plan2.drones
-        for s in p.sorties
-        if any(s.takeoff == x.takeoff for x in new.of(p.drone))
-    )
-    to: dict[str, str] = {}
-    for name, extra in new.sorties:
-        for s in extra:
-            for v in s.visits:
-                to[v.target] = name
-    reassigned = tuple((q, a, to[q]) for q, a in applied.origin if to[q] != a)
-    changed = set(pins)
-    diff = ReplanDiff(
-        reassigned=reassigned,
-        cancelled=applied.cancelled,
-        added=added,
-        retimed=applied.retimed,
-        unchanged=tuple(d.name for d in m2.drones if d.name not in changed),
-    )
+    diff = _diff(m2, applied, new, plan2, set(pins))
     secs["total"] = time.perf_counter() - t0
     lost = set(unavailable) | ({applied.failed} if applied.failed else set())
     return ReplanResult(
-        event,
+        applied.event,
         applied.time,
         m2,
         plan2,
