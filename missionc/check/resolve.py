@@ -13,6 +13,7 @@ from collections.abc import Callable
 from typing import Any
 
 from missionc.check import powerline
+from missionc.check.feasibility import feasibility
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.events import BY_NAME, Event, Pool
 from missionc.ir.events.fields import C
@@ -30,6 +31,7 @@ from missionc.ir.mission import (
     ObjectiveKind,
     Obstacle,
     ObstacleKind,
+    OrientedBox,
     Origin,
     Requirement,
     Safety,
@@ -42,6 +44,7 @@ from missionc.ir.mission import (
     Vec3,
 )
 from missionc.ir.mission import Export as ExportOptions
+from missionc.ir.solid import solids_overlap
 from missionc.ir.span import Span
 from missionc.syntax.units import Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
@@ -140,7 +143,7 @@ def resolve(
 
     line = None
     if "powerline" in data:
-        line = _powerline(c, data["powerline"], declare)
+        line = _powerline(c, data["powerline"], declare, ws)
         if line is not None:
             targets.extend(line.targets)
             obstacles.extend(line.obstacles)
@@ -170,7 +173,7 @@ def resolve(
     if not sink.has_errors:
         _check_horizon(c, drones, targets, stations, timing, mission_name)
     sink.check()
-    return Mission(
+    mission = Mission(
         name=mission_name,
         source_file=smap.file,
         source_sha256=sha256,
@@ -193,6 +196,9 @@ def resolve(
         description=str(data.get("description", "")),
         span=c.span(("mission",)),
     )
+    sink.extend(feasibility(mission))
+    sink.check()
+    return mission
 
 
 def _region_boxes(
@@ -309,8 +315,9 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
                 t.span,
                 hint="enlarge the workspace or move the target",
             )
+        hold = OrientedBox.axis_aligned(t.box.lo, t.box.hi)
         for ob in obstacles:
-            if t.box.intersects(ob.box):
+            if t.box.intersects(ob.box) and (ob.shape is None or solids_overlap(hold, ob.solid)):
                 c.sink.error(
                     "MC204",
                     f"target `{t.name}` overlaps obstacle `{ob.name}`",
@@ -393,43 +400,73 @@ def _towers(c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]) ->
     return towers
 
 
-def _wires(c: _Ctx, d: dict[str, Any]) -> list[powerline.WireSpec]:
-    """The power line's wires, each named once."""
+def _wires(c: _Ctx, d: dict[str, Any]) -> tuple[list[powerline.WireSpec], ...]:
+    """The power line's shield wires and phase conductors (the default circuit when the
+    section has no `conductors`, with the shield wires' largest sag), each named once."""
     base: Path = ("powerline",)
     wires: list[powerline.WireSpec] = []
-    wire_names: set[str] = set()
-    for i, w in enumerate(d["wires"]):
-        p: Path = (*base, "wires", i)
-        if w["name"] in wire_names:
-            c.sink.error(
-                "MC202",
-                f"duplicate wire name `{w['name']}`",
-                c.span((*p, "name")),
-                hint="give each wire its own name",
+    conductors: list[powerline.WireSpec] = []
+    names: set[str] = set()
+    for key in ("wires", "conductors"):
+        phase = key == "conductors"
+        for i, w in enumerate(d.get(key, [])):
+            p: Path = (*base, key, i)
+            if w["name"] in names:
+                c.sink.error(
+                    "MC202",
+                    f"duplicate wire name `{w['name']}`",
+                    c.span((*p, "name")),
+                    hint="give each shield wire and conductor its own name",
+                )
+                continue
+            names.add(w["name"])
+            shield_sag = max((x.sag for x in wires), default=0.0) if phase else 0.0
+            sag = c.q(w.get("sag"), Dim.LENGTH, (*p, "sag"), shield_sag)
+            height = (
+                -c.q(w["below"], Dim.LENGTH, (*p, "below"))
+                if phase
+                else c.q(w.get("height", 0), Dim.LENGTH, (*p, "height"))
             )
-            continue
-        wire_names.add(w["name"])
-        wires.append(
-            powerline.WireSpec(
-                w["name"],
-                c.q(w.get("lateral", 0), Dim.LENGTH, (*p, "lateral")),
-                c.q(w.get("height", 0), Dim.LENGTH, (*p, "height")),
-                c.q(w.get("sag", 0), Dim.LENGTH, (*p, "sag")),
-                c.span(p),
-            )
-        )
-    return wires
+            lateral = c.q(w.get("lateral", 0), Dim.LENGTH, (*p, "lateral"))
+            spec = powerline.WireSpec(w["name"], lateral, height, sag, c.span(p), phase)
+            (conductors if phase else wires).append(spec)
+    if "conductors" not in d:
+        sag = max((x.sag for x in wires), default=0.0)
+        span = c.smap.span(base, key=True)
+        conductors = [
+            powerline.WireSpec(name, lateral, -below, sag, span, True)
+            for name, lateral, below in powerline.DEFAULT_CONDUCTORS
+            if name not in names
+        ]
+    return wires, conductors
+
+
+def _conductors_above_ground(c: _Ctx, spec: powerline.LineSpec) -> bool:
+    """MC217 when a conductor would attach at or below a tower's base."""
+    for t in spec.towers:
+        for w in spec.conductors:
+            if t.height + w.height <= 0:
+                c.sink.error(
+                    "MC217",
+                    f"conductor `{w.name}` hangs {-w.height:g} m below the top of tower "
+                    f"`{t.name}`, which is {t.height:g} m high",
+                    t.span,
+                    hint="list the tower's conductors in `powerline.conductors` "
+                    "(`conductors: []` for none)",
+                )
+                return False
+    return True
 
 
 def _powerline(
-    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]
+    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool], ws: Box
 ) -> powerline.GeneratedLine | None:
     """The targets and obstacles of a `powerline` section (MC217, MC218), or None."""
     base: Path = ("powerline",)
     towers = _towers(c, d, declare)
     if towers is None:
         return None
-    wires = _wires(c, d)
+    wires, conductors = _wires(c, d)
     spacing = c.q(d["spacing"], Dim.LENGTH, (*base, "spacing"))
     keep = c.q(d["keep_clear"], Dim.LENGTH, (*base, "keep_clear"))
     hold = d["hold"]
@@ -459,9 +496,15 @@ def _powerline(
         c.q(hold["above"], Dim.LENGTH, (*base, "hold", "above")),
         c.q(hold.get("lateral", 0), Dim.LENGTH, (*base, "hold", "lateral")),
         c.q(d.get("clearance", 0.5), Dim.LENGTH, (*base, "clearance")),
-        c.q(d.get("wire_piece", 5.0), Dim.LENGTH, (*base, "wire_piece")),
+        c.q(d["wire_piece"], Dim.LENGTH, (*base, "wire_piece")) if "wire_piece" in d else None,
+        tuple(conductors),
+        c.q(d.get("conductor_clearance"), Dim.LENGTH, (*base, "conductor_clearance"), 4.6),
+        c.q(d.get("insulator"), Dim.LENGTH, (*base, "insulator"), 1.5),
+        ws.lo[2],
     )
     if c.sink.has_errors or len(towers) < 2:
+        return None
+    if not _conductors_above_ground(c, spec):
         return None
     line = powerline.generate(spec)
     for sg in line.spans:

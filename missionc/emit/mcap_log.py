@@ -36,7 +36,7 @@ from missionc.emit.autopilot import FleetSamples, SortieBuild
 from missionc.emit.geo import to_geodetic
 from missionc.emit.margins import clause_margins
 from missionc.emit.scene import FRAME, scene, stamp
-from missionc.ir.mission import Box, Mission, Obstacle
+from missionc.ir.mission import Mission, Obstacle
 from missionc.ir.plan import Plan
 from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
@@ -119,13 +119,6 @@ def pose_bytes(t_ns: int, p: FloatArray, yaw: float) -> bytes:
     ).encode()
 
 
-def _box_arrays(boxes: list[Box]) -> tuple[FloatArray, FloatArray]:
-    return (
-        np.asarray([b.lo for b in boxes], dtype=np.float64).reshape(-1, 3),
-        np.asarray([b.hi for b in boxes], dtype=np.float64).reshape(-1, 3),
-    )
-
-
 def _phase_at(mission: Mission, plan: Plan, drone: str, t: float) -> tuple[str, int, str]:
     """(phase, sortie index or −1, current or next target) of a drone at time t."""
     plans = [p for p in plan.drones if p.drone == drone]
@@ -151,12 +144,17 @@ Message = tuple[int, str, bytes]
 def _nearest_obstacles(
     obs: list[Obstacle], pos_c: Mapping[str, FloatArray]
 ) -> dict[str, tuple[FloatArray, NDArray[np.int64]] | None]:
-    """Per drone, at the coarse samples: the distance to the nearest obstacle and which."""
-    obs_lo, obs_hi = _box_arrays([o.box for o in obs])
+    """Per drone, at the coarse samples: the distance to the nearest obstacle (its exact
+    solid) and which."""
+    solids = [o.solid for o in obs]
+    rot = np.asarray([s.axes for s in solids], dtype=np.float64).reshape(-1, 3, 3)
+    obs_lo = np.asarray([s.lo for s in solids], dtype=np.float64).reshape(-1, 3)
+    obs_hi = np.asarray([s.hi for s in solids], dtype=np.float64).reshape(-1, 3)
     obs_near: dict[str, tuple[FloatArray, NDArray[np.int64]] | None] = {}
     for d, p in pos_c.items():
         if obs:
-            outside = np.maximum(obs_lo[None] - p[:, None], p[:, None] - obs_hi[None])  # [K,O,3]
+            q = np.einsum("oij,kj->koi", rot, p)  # [K, O, 3] in each solid's own axes
+            outside = np.maximum(obs_lo[None] - q, q - obs_hi[None])  # [K, O, 3]
             dist = np.sqrt(np.sum(np.maximum(outside, 0.0) ** 2, axis=2))  # [K, O]
             obs_near[d] = (np.min(dist, axis=1), np.argmin(dist, axis=1))
         else:

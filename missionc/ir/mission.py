@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 from missionc.ir.events import Event
 from missionc.ir.formula import Formula
+from missionc.ir.solid import OrientedBox as OrientedBox
+from missionc.ir.solid import Vec3 as Vec3
 from missionc.ir.span import NO_SPAN, Span
-
-Vec3 = tuple[float, float, float]
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,14 +61,45 @@ class ObstacleKind(enum.Enum):
     BOX = "box"
     TOWER = "tower"
     WIRE = "wire"
+    """A piece of shield wire."""
+    CONDUCTOR = "conductor"
+    """A piece of phase conductor (energised: its own clearance)."""
+    CROSSARM = "crossarm"
+    """A tower's cross-arm with the insulator string below it."""
+    GROUND = "ground"
+    """The ground under a span, where it stands above the workspace's floor."""
+
+
+BOUNDS_TOLERANCE = 1e-6
+"""m: how far an obstacle's shape may stick out of its `box` (rounded coordinates)."""
 
 
 @dataclass(frozen=True, slots=True)
 class Obstacle:
+    """A region no drone may enter. `shape` is the exact solid when the obstacle is turned
+    (a wire piece, a tower, a cross-arm, the ground under a span); `box` is then its
+    axis-aligned bounding box, which what only needs a conservative outline reads (the
+    assignment's leg shapes, landing sites, pictures). Without `shape` the box is exact."""
+
     name: str
     box: Box
     kind: ObstacleKind = ObstacleKind.BOX
     span: Span = NO_SPAN
+    shape: OrientedBox | None = None
+
+    def __post_init__(self) -> None:
+        if self.shape is not None:
+            lo, hi = self.shape.bounds()
+            tol = BOUNDS_TOLERANCE
+            if any(b < a - tol for a, b in zip(self.box.lo, lo, strict=True)) or any(
+                b > a + tol for a, b in zip(self.box.hi, hi, strict=True)
+            ):
+                raise ValueError(f"the box of obstacle {self.name} does not bound its shape")
+
+    @property
+    def solid(self) -> OrientedBox:
+        """The exact solid: `shape`, or the box as an oriented box."""
+        return self.shape or OrientedBox.axis_aligned(self.box.lo, self.box.hi)
 
 
 @dataclass(frozen=True, slots=True)
@@ -245,10 +276,12 @@ class Tower:
 
 @dataclass(frozen=True, slots=True)
 class Wire:
-    """A shield wire between two towers, sampled as a polyline (for obstacles and pictures)."""
+    """A wire of one span, sampled as a polyline (for pictures): a shield wire, or a phase
+    conductor when `phase` (energised, no diverters on it)."""
 
     name: str
     points: tuple[Vec3, ...]
+    phase: bool = False
 
 
 @dataclass(frozen=True, slots=True)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from missionc.ir.formula import ArithOp, CmpOp, SignalKind
 from missionc.ir.mission import Box
+from missionc.ir.solid import OrientedBox
 from missionc.ir.span import NO_SPAN, Span
 
 # ----------------------------------------------------------------------- signal expressions
@@ -55,21 +56,35 @@ SExpr = Sig | Num | Bin
 
 @dataclass(frozen=True, slots=True)
 class InBox:
-    """Drone inside the closed box: robustness min of the six face margins (p − lo, hi − p)."""
+    """Drone inside the closed box: robustness min of the six face margins (p − lo, hi − p).
+    With `solid` (an obstacle turned in space) the box is that solid, its faces those of
+    `missionc.ir.solid`, and `box` its axis-aligned bounding box."""
 
     drone: str
     box: Box
     region: str
+    solid: OrientedBox | None = None
+
+    @property
+    def exact(self) -> OrientedBox:
+        """The region's exact solid: `solid`, or the box (axis-aligned)."""
+        return self.solid or OrientedBox.axis_aligned(self.box.lo, self.box.hi)
 
 
 @dataclass(frozen=True, slots=True)
 class OutBox:
     """Drone outside the box: the disjunction of the six faces, robustness
-    max(lo − p, p − hi) = −(InBox margin)."""
+    max(lo − p, p − hi) = −(InBox margin); with `solid`, outside that solid (see InBox)."""
 
     drone: str
     box: Box
     region: str
+    solid: OrientedBox | None = None
+
+    @property
+    def exact(self) -> OrientedBox:
+        """The obstacle's exact solid: `solid`, or the box (axis-aligned)."""
+        return self.solid or OrientedBox.axis_aligned(self.box.lo, self.box.hi)
 
 
 @dataclass(frozen=True, slots=True)

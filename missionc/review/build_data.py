@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic, MissionError
+from missionc.emit.scene import quaternion_matrix
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.review.build_files import SubFiles, sub_builds
@@ -88,9 +89,12 @@ def _json(files: Mapping[str, bytes], rel: str, where: str) -> Any:
 
 
 def _cube_box(cube: Mapping[str, Any]) -> Box2:
+    """The axis-aligned outline of a cube (of a turned cube: its bounding box)."""
     c, s = cube["pose"]["position"], cube["size"]
-    lo = (c["x"] - s["x"] / 2, c["y"] - s["y"] / 2, c["z"] - s["z"] / 2)
-    hi = (c["x"] + s["x"] / 2, c["y"] + s["y"] / 2, c["z"] + s["z"] / 2)
+    m = np.abs(np.asarray(quaternion_matrix(cube["pose"]["orientation"]), dtype=np.float64))
+    half = m @ np.asarray([s["x"], s["y"], s["z"]], dtype=np.float64) / 2
+    lo = (float(c["x"] - half[0]), float(c["y"] - half[1]), float(c["z"] - half[2]))
+    hi = (float(c["x"] + half[0]), float(c["y"] + half[1]), float(c["z"] + half[2]))
     return Box2(lo, hi)
 
 

@@ -114,13 +114,20 @@ def _expr_json(e: SExpr) -> dict[str, Any]:
 def formula_to_json(f: StlFormula) -> dict[str, Any]:
     """Canonical JSON tree of a formula."""
     if isinstance(f, InBox | OutBox):
-        return {
+        out: dict[str, Any] = {
             "op": "in_box" if isinstance(f, InBox) else "out_box",
             "drone": f.drone,
             "region": f.region,
             "lo": [_r(x) for x in f.box.lo],
             "hi": [_r(x) for x in f.box.hi],
         }
+        if f.solid is not None and not f.solid.aligned:
+            out["solid"] = {
+                "axes": [[_r(x) for x in a] for a in f.solid.axes],
+                "lo": [_r(x) for x in f.solid.lo],
+                "hi": [_r(x) for x in f.solid.hi],
+            }
+        return out
     if isinstance(f, Distance):
         return {"op": "distance", "drones": [f.drone, f.other], "radius": _r(f.radius)}
     if isinstance(f, Compare):

@@ -63,7 +63,7 @@ def _safety(mission: Mission) -> list[Clause]:
             )
         )
         if mission.obstacles:
-            avoid = tuple(OutBox(d.name, o.box, o.name) for o in mission.obstacles)
+            avoid = tuple(OutBox(d.name, o.box, o.name, o.shape) for o in mission.obstacles)
             body: StlFormula = avoid[0] if len(avoid) == 1 else And(avoid)
             out.append(
                 Clause(
@@ -256,7 +256,8 @@ def lower_formula(mission: Mission, f: fa.Formula) -> StlFormula:
     if isinstance(f, fa.BoolConst):
         return Const(f.value)
     if isinstance(f, fa.InRegion):
-        return InBox(f.drone, _region(mission, f.region), f.region)
+        shape = next((o.shape for o in mission.obstacles if o.name == f.region), None)
+        return InBox(f.drone, _region(mission, f.region), f.region, shape)
     if isinstance(f, fa.Compare):
         for side, other, op in ((f.left, f.right, f.op), (f.right, f.left, _FLIP[f.op])):
             if isinstance(side, fa.Signal) and side.kind is SignalKind.PAYLOAD:

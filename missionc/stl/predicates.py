@@ -1,8 +1,9 @@
 """Sample-level values of the STL predicates and signal expressions (exact semantics).
 
 Input: `Signals` and sorted unique sample indices. Output: margins in metres for spatial
-predicates (boxes, distances, comparisons), ±inf for discrete ones (payload comparisons and
-plan events read from the payload signal). `Sampler` is the base of the exact evaluator.
+predicates (boxes, boxes turned in space by `missionc.ir.solid`, distances, comparisons),
+±inf for discrete ones (payload comparisons and plan events read from the payload signal).
+`Sampler` is the base of the exact evaluator.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.ir.formula import ArithOp, CmpOp, SignalKind
+from missionc.ir.solid import OrientedBox, outside_margin
 from missionc.ir.stl import (
     Bin,
     Compare,
@@ -116,9 +118,18 @@ class Sampler:
             np.minimum(out, hi[j] - p[j], out=out)
         return out
 
+    def solid_margin(self, drone: str, solid: OrientedBox, idx: IntArray) -> FloatArray:
+        """Inside margin of a drone in a box turned in space: min of the face margins."""
+        p = self.take(self.s.position(drone), idx)
+        out: FloatArray = -outside_margin(solid, p)
+        return out
+
     def predicate(self, f: StlFormula, idx: IntArray) -> FloatArray:
         if isinstance(f, InBox | OutBox):
-            m = self.box_margin(f.drone, np.asarray(f.box.lo), np.asarray(f.box.hi), idx)
+            if f.solid is not None and not f.solid.aligned:
+                m = self.solid_margin(f.drone, f.solid, idx)
+            else:
+                m = self.box_margin(f.drone, np.asarray(f.box.lo), np.asarray(f.box.hi), idx)
             return m if isinstance(f, InBox) else -m
         if isinstance(f, Distance):
             p = self.take(self.s.position(f.drone), idx)

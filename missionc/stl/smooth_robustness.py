@@ -13,7 +13,8 @@ scalar (float for numpy, a CasADi expression for CasADi) approximating the exact
   ±BIG (1e6), which soft-min/max treat as neutral or absorbing up to e^{−C·1e6}.
 - A one-element reduction is exact. The shift m is computed with exact min/max; the value is
   mathematically independent of it, so derivatives stay smooth.
-- Outside a box is the soft-max of the six outward face margins. With the weighted soft-max
+- Outside a box (or a box turned in space, along its own axes) is the soft-max of the six
+  outward face margins. With the weighted soft-max
   every operator under-estimates, so a formula without negated spatial parts has smooth
   robustness ≤ exact robustness.
 
@@ -166,12 +167,19 @@ class _Smooth:
             return self.b.const(vals)
         if isinstance(f, InBox | OutBox):
             faces = []
-            for j in range(3):
-                p = self.pos(f.drone, j, idx)
+            pos = [self.pos(f.drone, j, idx) for j in range(3)]
+            solid = f.solid if f.solid is not None and not f.solid.aligned else None
+            for i in range(3):
+                if solid is None:
+                    p, lo, hi = pos[i], f.box.lo[i], f.box.hi[i]
+                else:  # the coordinate along the solid's axis i
+                    a = solid.axes[i]
+                    p = pos[0] * a[0] + pos[1] * a[1] + pos[2] * a[2]
+                    lo, hi = solid.lo[i], solid.hi[i]
                 if isinstance(f, InBox):
-                    faces += [p - f.box.lo[j], f.box.hi[j] - p]
+                    faces += [p - lo, hi - p]
                 else:
-                    faces += [f.box.lo[j] - p, p - f.box.hi[j]]
+                    faces += [lo - p, p - hi]
             m = self.b.hstack(faces)
             # outside = OR of the six faces (for log-sum-exp this is −soft-min of the inside)
             return self.smin(m) if isinstance(f, InBox) else self.smax(m)

@@ -12,7 +12,8 @@ Sorties are separated by refills and only the separation Γ_dis couples drones, 
 `TrajectorySettings.decompose = False` solves all active drones in one NLP instead.
 
 Failures (IPOPT not converged, or ρ* < ε) raise MissionError with MC404 naming the tightest
-margins: a target or station window (drone and sortie), an obstacle or a pair of drones.
+margins (a target or station window, an obstacle or a pair of drones), the hold or leg where
+they are, and whether the geometry or the solver is at fault (`trajectory.failure`).
 """
 
 from __future__ import annotations
@@ -23,20 +24,21 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.diagnostics import Diagnostic, MissionError
+from missionc.diagnostics import MissionError
 from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
-from missionc.ir.span import Span
+from missionc.ir.solid import outside_margin
 from missionc.ir.trajectory import Trajectory
 from missionc.stl.lower import lower_scheduled
 from missionc.trajectory.box_windows import DroneWindows, all_windows, parked_samples
 from missionc.trajectory.clauses import NlpClauses, nlp_clauses
 from missionc.trajectory.epigraph import GroupSolution, solve_group
+from missionc.trajectory.failure import failure
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
 from missionc.trajectory.settings import StageLog, TrajectorySettings, nlp_stride
 from missionc.trajectory.solution import dense_positions, drone_ir
-from missionc.trajectory.terms import Terms, face_margins, update_terms
+from missionc.trajectory.terms import Terms, update_terms
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.clock import n_periods, samples_per_period
 from missionc.vehicle.separation import closest_approach
@@ -61,7 +63,7 @@ def _neglected_tighter(
         if inner.min() < rho:
             return True
         for q, obs in enumerate(clauses.obstacles.get(d, ())):
-            clear = face_margins(p, obs.box).max(axis=1) - tol
+            clear = outside_margin(obs.exact, p) - tol
             faces = terms.obstacles.get(d, {}).get(q)
             missing = clear < rho
             if faces is not None:
@@ -204,33 +206,6 @@ def _components(pairs: list[tuple[str, str]]) -> list[tuple[str, ...]]:
     return sorted(tuple(g) for g in groups.values())
 
 
-def _fail(mission: Mission, sol: GroupSolution, why: str) -> Diagnostic:
-    cause = "; ".join(sol.bottleneck) if sol.bottleneck else "no margin identified"
-    span: Span | None = None
-    regions: list[tuple[str, Span]] = [(r.name, r.span) for r in mission.targets]
-    regions += [(r.name, r.span) for r in mission.stations]
-    regions += [(r.name, r.span) for r in mission.obstacles]
-    for label in sol.bottleneck:
-        for region, where in regions:
-            if f"`{region}`" in label:
-                span = where
-                break
-        if span is not None:
-            break
-    if span is None:
-        span = mission.drone(sol.drones[0]).span
-    return Diagnostic(
-        "MC404",
-        f"trajectory optimisation of {', '.join(f'`{d}`' for d in sol.drones)} failed: {why}; "
-        f"tightest: {cause}",
-        span,
-        hint="give the plan more time for the named leg or hold (slower schedule, larger "
-        "boxes), lower ε, or move the named drones or obstacle apart; separation, obstacle "
-        "and workspace margins include room for export.path_tolerance",
-        notes=(f"IPOPT status {sol.report.status} after {sol.report.iterations} iterations",),
-    )
-
-
 def optimise_epigraph(
     mission: Mission, plan: Plan, settings: TrajectorySettings
 ) -> tuple[Trajectory, StageLog]:
@@ -282,13 +257,16 @@ def optimise_epigraph(
                 best[grp_free] = sol
                 state.update({d: (sol.positions[d], sol.velocities[d]) for d in grp_free})
     diags = []
-    for _grp, sol in sorted(best.items()):
-        if not sol.report.success:
-            diags.append(_fail(mission, sol, f"IPOPT returned {sol.report.status}"))
-        elif sol.rho < eps:
-            diags.append(
-                _fail(mission, sol, f"best robustness {sol.rho:.3f} m is below ε = {eps:g} m")
-            )
+    for grp, sol in sorted(best.items()):
+        if sol.report.success and sol.rho >= eps:
+            continue
+        dense = {d: dense_positions(mission, *state[d]) for d in grp}
+        why = (
+            f"IPOPT returned {sol.report.status}"
+            if not sol.report.success
+            else f"best robustness {sol.rho:.3f} m is below ε = {eps:g} m"
+        )
+        diags.append(failure(mission, plan, sol, dense, why))
     if diags:
         raise MissionError(diags)
     trajectory = Trajectory(

@@ -29,13 +29,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.ir.mission import Box, Mission, Vec3
+from missionc.ir.solid import outside_margin, rotation
 from missionc.ir.stl import OutBox
 from missionc.ir.trajectory import SolverReport
 from missionc.trajectory.box_windows import BoxWindow, DroneWindows, fixed_waypoints, parked_samples
 from missionc.trajectory.clauses import NlpClauses
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.requirements import add_requirement_rows
-from missionc.trajectory.terms import Terms, face_margins
+from missionc.trajectory.terms import Terms
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.primitives import ENERGY_GAIN, VELOCITY_GAIN, delta_bound
 
@@ -206,29 +207,36 @@ def _workspace_rows(
 
 
 def _obstacle_rows(d: _DroneRows, obs: OutBox, faces: IntArray) -> None:
-    """ρ ≤ the outside margin (less tol) of the chosen face of `obs` at the dense samples
-    near it (constants where pinned or parked)."""
+    """ρ ≤ the outside margin (less tol) of the chosen face of `obs` (its exact solid) at the
+    dense samples near it (constants where pinned or parked): on the lower face of axis a,
+    a·p + ρ ≤ lo − tol; on the upper face, a·p − ρ ≥ hi + tol."""
     rows, lay = d.rows, d.lay
+    solid = obs.exact
     idx = np.flatnonzero(faces >= 0)
     if idx.size and idx[0] <= d.pinned_to:
-        out = np.concatenate([np.asarray(obs.box.lo) - d.pad, d.pad - np.asarray(obs.box.hi)])
-        rows.rho_ub = min(rows.rho_ub, float(out.max()) - d.tol)
+        rows.rho_ub = min(rows.rho_ub, float(outside_margin(solid, d.pad[None, :])[0]) - d.tol)
         idx = idx[idx > d.pinned_to]
     if d.still[idx].any():
-        q_pos = d.still_pos[idx[d.still[idx]]]
-        out_m = face_margins(q_pos, obs.box).max(axis=1)
+        out_m = outside_margin(solid, d.still_pos[idx[d.still[idx]]])
         rows.rho_ub = min(rows.rho_ub, float(out_m.min()) - d.tol)
         idx = idx[~d.still[idx]]
     if idx.size == 0:
         return
     f = faces[idx]
     axis, side = f // 2, f % 2
-    cols, vals = lay.sample_rows(d.g, idx, axis)
-    cols = np.concatenate([cols, np.full((idx.size, 1), lay.rho)], axis=1)
-    sign = np.where(side == 0, 1.0, -1.0)  # lo side: p + ρ ≤ lo; hi side: p − ρ ≥ hi
-    vals = np.concatenate([vals, sign[:, None]], axis=1)
-    lo = np.asarray(obs.box.lo)[axis] - d.tol
-    hi = np.asarray(obs.box.hi)[axis] + d.tol
+    rot = rotation(solid)[axis]  # [M, 3]: the face's axis a at each sample
+    parts_c, parts_v = [], []
+    for j in range(3):
+        if not rot[:, j].any():
+            continue
+        cols_j, vals_j = lay.sample_rows(d.g, idx, np.full(idx.size, j))
+        parts_c.append(cols_j)
+        parts_v.append(vals_j * rot[:, j : j + 1])
+    cols = np.concatenate([*parts_c, np.full((idx.size, 1), lay.rho)], axis=1)
+    sign = np.where(side == 0, 1.0, -1.0)  # lo side: a·p + ρ ≤ lo; hi side: a·p − ρ ≥ hi
+    vals = np.concatenate([*parts_v, sign[:, None]], axis=1)
+    lo = np.asarray(solid.lo)[axis] - d.tol
+    hi = np.asarray(solid.hi)[axis] + d.tol
     lb = np.where(side == 0, -INF, hi)
     ub = np.where(side == 0, lo, INF)
     rows.add(cols, vals, lb, ub, f"clearance of `{d.name}` from obstacle `{obs.region}`")

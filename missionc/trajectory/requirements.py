@@ -78,10 +78,12 @@ def _margins(f: object) -> list[Affine] | None:
             coef[k] = coef.get(k, 0.0) - v
         return [Affine(coef, hi.const - lo.const)]
     if isinstance(f, InBox):
+        solid = f.exact
         out = []
-        for j in range(3):
-            out.append(Affine({(f.drone, j): 1.0}, -f.box.lo[j]))
-            out.append(Affine({(f.drone, j): -1.0}, f.box.hi[j]))
+        for i, axis in enumerate(solid.axes):  # a_i·p − lo_i and hi_i − a_i·p
+            up = {(f.drone, j): axis[j] for j in range(3) if axis[j] != 0.0}
+            out.append(Affine(up, -solid.lo[i]))
+            out.append(Affine({k: -v for k, v in up.items()}, solid.hi[i]))
         return out
     return None
 

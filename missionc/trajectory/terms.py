@@ -17,7 +17,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.ir.mission import Box
+from missionc.ir.solid import distance, face_margins
+from missionc.ir.stl import OutBox
 from missionc.trajectory.clauses import NlpClauses
 
 FloatArray = NDArray[np.float64]
@@ -32,20 +33,17 @@ class Nearness:
     near_pair: float = 3.0
 
 
-def face_margins(p: FloatArray, box: Box) -> FloatArray:
-    """Outside margins [K, 6] of the six faces: face 2j is lo_j − p_j, face 2j+1 is p_j − hi_j."""
-    lo, hi = np.asarray(box.lo), np.asarray(box.hi)
-    m = np.empty((p.shape[0], 6))
-    m[:, 0::2] = lo[None, :] - p
-    m[:, 1::2] = p - hi[None, :]
-    return m
-
-
-def box_distance(p: FloatArray, box: Box) -> FloatArray:
-    """Euclidean distance [K] from points to a box (0 inside)."""
-    lo, hi = np.asarray(box.lo), np.asarray(box.hi)
+def near_solid(p: FloatArray, obs: OutBox, within: float) -> BoolArray:
+    """Samples [K] within `within` of an obstacle's solid: its bounding box first (cheap,
+    never farther than the solid), the solid's exact distance only there."""
+    lo, hi = np.asarray(obs.box.lo), np.asarray(obs.box.hi)
     d = np.maximum(np.maximum(lo[None, :] - p, p - hi[None, :]), 0.0)
-    return np.asarray(np.sqrt(np.sum(d * d, axis=1)), dtype=np.float64)
+    close: BoolArray = np.sqrt(np.sum(d * d, axis=1)) < within
+    if obs.solid is None or obs.solid.aligned or not close.any():
+        return close
+    idx = np.flatnonzero(close)
+    close[idx] = distance(obs.solid, p[idx]) < within
+    return close
 
 
 def _runs(mask: BoolArray) -> list[tuple[int, int]]:
@@ -132,14 +130,14 @@ def update_terms(
         per_obs = terms.obstacles.setdefault(name, {})
         ref = None if reference is None else reference.get(name)
         for q, obs in enumerate(clauses.obstacles.get(name, ())):
-            close = box_distance(p, obs.box) < near.near_obstacle * threshold_scale
+            close = near_solid(p, obs, near.near_obstacle * threshold_scale)
             faces = per_obs.get(q)
             if faces is None:
                 faces = np.full(p.shape[0], -1, dtype=np.int64)
             fresh = close & (faces < 0)
             if fresh.any():
-                ref_m = None if ref is None else face_margins(ref, obs.box)
-                chosen = choose_faces(face_margins(p, obs.box), fresh, ref_m)
+                ref_m = None if ref is None else face_margins(obs.exact, ref)
+                chosen = choose_faces(face_margins(obs.exact, p), fresh, ref_m)
                 faces = np.where(fresh, chosen, faces)
                 added += int(fresh.sum())
                 per_obs[q] = faces

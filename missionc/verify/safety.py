@@ -5,8 +5,9 @@ optimised primitives sampled at T_s, or an autopilot's straight legs). Between c
 samples the drone is assumed to move on the straight segment. Output: diagnostics for
 
 - MC406 leaving the workspace (a box is convex: checking the samples is exact),
-- MC402 entering an obstacle's interior (exact segment/box slab test on every segment, so a
-  segment that cuts a corner while both its samples are outside is caught),
+- MC402 entering an obstacle's interior (exact segment/box slab test on every segment, in
+  the frame of the obstacle's solid when it is turned, so a segment that cuts a corner
+  while both its samples are outside is caught),
 - MC405 two drones closer than Γ_dis (closest approach within each sample interval, with
   both drones moving linearly over it).
 """
@@ -21,6 +22,7 @@ from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic
 from missionc.ir.mission import Box, Mission
+from missionc.ir.solid import local_points
 from missionc.vehicle.separation import closest_approach
 
 FloatArray = NDArray[np.float64]
@@ -103,25 +105,37 @@ def check_obstacles(
             segs_a, segs_b, t0, dt = p, p, times[:1], np.zeros(1)
         else:
             segs_a, segs_b, t0, dt = p[:-1], p[1:], times[:-1], np.diff(times)
+        seg_lo, seg_hi = np.minimum(segs_a, segs_b), np.maximum(segs_a, segs_b)
         for obs in mission.obstacles:
-            lo, hi = _lo_hi(obs.box)
-            entry = segment_box_entry(segs_a, segs_b, lo, hi)
+            # only segments that reach into the bounding box can enter the solid
+            b_lo, b_hi = _lo_hi(obs.box)
+            near = np.all((seg_lo < b_hi[None, :]) & (seg_hi > b_lo[None, :]), axis=1)
+            if not near.any():
+                continue
+            sel = np.flatnonzero(near)
+            solid = obs.solid
+            lo, hi = np.asarray(solid.lo, dtype=np.float64), np.asarray(solid.hi, dtype=np.float64)
+            # in the solid's own frame (a rotation: segments stay segments, depths distances)
+            qa, qb = local_points(solid, segs_a[sel]), local_points(solid, segs_b[sel])
+            entry = segment_box_entry(qa, qb, lo, hi)
             if not entry.hit.any():
                 continue
             mid = 0.5 * (entry.t_in + entry.t_out)
-            pts = segs_a + mid[:, None] * (segs_b - segs_a)
+            pts = qa + mid[:, None] * (qb - qa)
             depth = np.where(entry.hit, box_depth(pts, lo, hi), -np.inf)
             k = int(np.argmax(depth))
-            t_hit = float(t0[k] + mid[k] * dt[k])
-            both_out = bool(box_depth(segs_a[k : k + 1], lo, hi)[0] <= 0.0) and bool(
-                box_depth(segs_b[k : k + 1], lo, hi)[0] <= 0.0
+            t_hit = float(t0[sel[k]] + mid[k] * dt[sel[k]])
+            both_out = bool(box_depth(qa[k : k + 1], lo, hi)[0] <= 0.0) and bool(
+                box_depth(qb[k : k + 1], lo, hi)[0] <= 0.0
             )
             where = " between samples" if both_out else ""
+            hits = np.zeros(segs_a.shape[0], dtype=bool)
+            hits[sel] = entry.hit
             out.append(
                 Diagnostic(
                     "MC402",
                     f"drone `{name}` enters obstacle `{obs.name}`{where} at t = {t_hit:.2f} s "
-                    f"(depth {depth[k]:.3f} m, {_intervals(entry.hit)} crossing(s))",
+                    f"(depth {depth[k]:.3f} m, {_intervals(hits)} crossing(s))",
                     obs.span,
                     hint="raise the robustness margin ε, add a clearance to the obstacle, "
                     "or shorten the sample period",

@@ -8,7 +8,8 @@ import pytest
 
 from missionc.check.mission_file import load_mission
 from missionc.check.powerline import LineSpec, WireSpec, generate, targets_per_span
-from missionc.ir.mission import Tower
+from missionc.ir.mission import OrientedBox, Tower
+from missionc.ir.solid import solids_overlap
 
 
 @pytest.mark.parametrize(
@@ -55,7 +56,8 @@ def test_targets_clear_of_obstacles_and_towers(angle: float) -> None:
     line = generate(_line(angle))
     assert len(line.targets) == 2 * 2 * 28
     for t in line.targets:
-        assert not any(t.box.intersects(o.box) for o in line.obstacles), t.name
+        hold = OrientedBox.axis_aligned(t.box.lo, t.box.hi)
+        assert not any(solids_overlap(hold, o.solid) for o in line.obstacles), t.name
         assert t.wire_point is not None
         # at least keep_clear + half footprint from every tower, horizontally
         for tw in line.powerline.towers:
@@ -73,7 +75,8 @@ def test_generated_fixture_targets_inside_workspace() -> None:
     assert len(m.targets) == 28
     for t in m.targets:
         assert t.box.inside(m.workspace)
-        assert not any(t.box.intersects(o.box) for o in m.obstacles)
+        hold = OrientedBox.axis_aligned(t.box.lo, t.box.hi)
+        assert not any(solids_overlap(hold, o.solid) for o in m.obstacles)
     spacing = [m.targets[i + 1].box.center[0] - m.targets[i].box.center[0] for i in range(27)]
     assert all(abs(s - 10.0) < 1e-9 for s in spacing)
 
@@ -82,4 +85,4 @@ def test_wire_obstacles_cover_the_wire() -> None:
     line = generate(_line(0.3, spans=1))
     for wire in line.powerline.wires:
         for p in wire.points[1:-1]:
-            assert any(o.box.contains(p) for o in line.obstacles), p
+            assert any(o.solid.contains(p) for o in line.obstacles), p

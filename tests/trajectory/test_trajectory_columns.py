@@ -12,8 +12,8 @@ from trajectory_cases import crossing_mission, simple_plan
 
 from missionc.ir.mission import Firmware, Mission
 from missionc.ir.plan import Plan
+from missionc.ir.solid import outside_margin
 from missionc.trajectory import optimise
-from missionc.trajectory.terms import face_margins
 from missionc.vehicle.autopilot_path import LAND_FLARE, column_half_width
 from missionc.vehicle.firmware import profile_for
 from missionc.vehicle.primitives import sample
@@ -67,7 +67,7 @@ def test_takeoff_and_landing_columns_hold(firmware: Firmware) -> None:
     gap = np.linalg.norm(dense["d1"] - dense["d2"], axis=1).min()
     assert gap >= m.safety.separation + 2 * tol + m.safety.epsilon - 1e-4
     for p in dense.values():
-        clear = face_margins(p, m.obstacles[0].box).max(axis=1).min()
+        clear = outside_margin(m.obstacles[0].solid, p).min()
         assert clear >= tol + m.safety.epsilon - 1e-4
 
 

@@ -8,14 +8,14 @@ import numpy as np
 
 from missionc.assign import assign
 from missionc.check.mission_file import load_mission
-from missionc.ir.mission import Box
+from missionc.ir.solid import OrientedBox, face_margins
 from missionc.trajectory import optimise
-from missionc.trajectory.terms import choose_faces, face_margins
+from missionc.trajectory.terms import choose_faces
 from missionc.verify import require_verified
 
 DATA = Path(__file__).resolve().parent / "data"
 
-BOX = Box((0.0, 0.0, 0.0), (2.0, 2.0, 1.0))
+BOX = OrientedBox.axis_aligned((0.0, 0.0, 0.0), (2.0, 2.0, 1.0))
 
 
 def _rising_through() -> np.ndarray:
@@ -33,23 +33,23 @@ def _around() -> np.ndarray:
 
 def test_penetrating_run_alone_switches_below_to_above() -> None:
     # without a reference the best face of each sample: below (4), then above (5)
-    faces = choose_faces(face_margins(_rising_through(), BOX), np.ones(31, dtype=bool))
+    faces = choose_faces(face_margins(BOX, _rising_through()), np.ones(31, dtype=bool))
     assert set(faces.tolist()) == {4, 5}
 
 
 def test_penetrating_run_takes_the_reference_faces() -> None:
     p, ref = _rising_through(), _around()
     mask = np.ones(31, dtype=bool)
-    faces = choose_faces(face_margins(p, BOX), mask, face_margins(ref, BOX))
+    faces = choose_faces(face_margins(BOX, p), mask, face_margins(BOX, ref))
     assert (faces == 3).all()  # beside the box (y ≥ hi): the reference clears it all along
     # every chosen face is one the reference path satisfies
-    assert (face_margins(ref, BOX)[np.arange(31), faces] > 0).all()
+    assert (face_margins(BOX, ref)[np.arange(31), faces] > 0).all()
 
 
 def test_clear_run_keeps_its_own_face() -> None:
     p = _around()
     mask = np.ones(31, dtype=bool)
-    faces = choose_faces(face_margins(p, BOX), mask, face_margins(_rising_through(), BOX))
+    faces = choose_faces(face_margins(BOX, p), mask, face_margins(BOX, _rising_through()))
     assert (faces == 3).all()
 
 
