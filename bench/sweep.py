@@ -1,17 +1,24 @@
-"""Robustness sweep: whole builds of random but realistic power-line missions.
+"""Geometry sweep: whole builds of random but realistic power-line missions.
 
 Input: a count and a seed (`python -m bench.sweep --n N --seed S [--timeout S] [--keep DIR]`).
 Output: bench/results/sweep.json and sweep.md: per mission its parameters, outcome class,
-diagnostic codes and build time, and the counts per class.
+stage, diagnostic codes, build time and the free space at its hold boxes under the old and
+the new wire model (`bench.geometry_margins`), and the counts per class.
 
-Each mission (`mission_yaml`) has 1–3 spans of 150–400 m (straight or bent, any heading),
-towers 20–60 m high, one or two shield wires with sag, diverter spacing 8–25 m, 1–3 stations
-20–80 m to either side of the line, 2–4 drones (some reserve) of capacity 2–6, horizons from
-tight to generous, objective distance or makespan, firmware ArduPilot or PX4, and sometimes
-an event. The same (seed, index) always gives the same text. Each build runs in its own
-process (`--one FILE OUT`) under a time limit, and its outcome is one of
+Each mission (`mission_yaml`) has 1–3 spans of 150–450 m along a line that bends by up to
+60° at each tower (any heading), towers 25–60 m high standing on ground whose altitude
+varies by up to ±15 m (each tower's `u`), one or two shield wires with sag and the phase
+conductors below them (the default single-circuit tower, or a flat three-phase arm under
+two shield wires), diverter spacing 8–25 m, 2–4 stations on both sides of the line, each
+on its own ground (the line's ground where it stands), 2–8 drones (some reserve) of
+capacity 2–6, horizons from tight to generous, objective distance or makespan, firmware
+ArduPilot or PX4, altitudes relative or AMSL, and sometimes an event. The same (seed,
+index) always gives the same text. Each build runs in its own process (`--one FILE OUT`)
+under a time limit — verified by the exact verifier, its autopilot paths re-checked
+(MC501) — and its outcome is one of
 - `verified`: the build wrote its folder with a satisfied verdict;
 - `diag:<code>`: a clean diagnostic (a MissionError), e.g. MC301 when the horizon is short;
+  its stage is `check` (MC2xx), `assign` (MC3xx: no plan), `trajectory` (MC4xx) or `emit`;
 - `traceback`: any other exception (always a bug);
 - `timeout`: the build did not finish in time.
 """
@@ -33,6 +40,8 @@ from pathlib import Path
 RESULTS = Path(__file__).resolve().parent / "results"
 MAX_TARGETS = 40
 """Diverters per mission at most (spacing is widened, then spans dropped, to stay below)."""
+STAGES = {"1": "check", "2": "check", "3": "assign", "4": "trajectory", "5": "emit", "6": "replan"}
+"""The stage of a diagnostic code's hundreds."""
 
 
 @dataclass(frozen=True)
@@ -51,22 +60,49 @@ def _diverters(length: float, footprint: float, keep: float, spacing: float) -> 
     return 0 if free < 0 else math.floor(free / spacing) + 1
 
 
+def _ground(pts: list[tuple[float, float]], bases: list[float], x: float, y: float) -> float:
+    """The line's ground under the point nearest (x, y): linear between tower bases."""
+    best = (math.inf, bases[0])
+    for k in range(len(pts) - 1):
+        (x0, y0), (x1, y1) = pts[k], pts[k + 1]
+        dx, dy = x1 - x0, y1 - y0
+        s = max(0.0, min(1.0, ((x - x0) * dx + (y - y0) * dy) / (dx * dx + dy * dy)))
+        d = math.hypot(x - x0 - s * dx, y - y0 - s * dy)
+        if d < best[0]:
+            best = (d, bases[k] + s * (bases[k + 1] - bases[k]))
+    return best[1]
+
+
+def _wires(rng: random.Random) -> tuple[list[tuple[str, float]], list[str]]:
+    """Shield wires (name, lateral) and the conductor lines of the section (none: the
+    default single-circuit tower)."""
+    if rng.choice((1, 1, 2)) == 1:
+        return [("sw", 0.0)], []
+    lateral = round(rng.uniform(2.5, 5.0), 1)
+    wires = [("swl", lateral), ("swr", -lateral)]
+    if rng.random() < 0.5:
+        return wires, []
+    below = round(rng.uniform(6.0, 9.0), 1)
+    spread = round(lateral + rng.uniform(0.5, 2.0), 1)
+    return wires, [
+        f"    - {{name: L{k + 1}, lateral: {lat:g}, below: {below:g}}}"
+        for k, lat in enumerate((spread, 0.0, -spread))
+    ]
+
+
 def mission_yaml(seed: int, index: int) -> Generated:
     """The mission text of sweep member `index` of `seed` (see the module docstring)."""
     rng = random.Random(seed * 100_003 + index)
     name = f"sweep_{seed}_{index:03d}"
-    n_spans = rng.choice((1, 1, 2, 2, 3))
-    lengths = [rng.uniform(150, 400) for _ in range(n_spans)]
-    heading = rng.choice((0.0, 0.0, rng.uniform(-math.pi, math.pi)))
-    bend = n_spans > 1 and rng.random() < 0.5
-    turns = [0.0] + [math.radians(rng.uniform(-35, 35)) if bend else 0.0 for _ in lengths[1:]]
-    height = rng.uniform(20, 60)
+    n_spans = rng.choice((1, 2, 2, 3, 3))
+    lengths = [rng.uniform(150, 450) for _ in range(n_spans)]
+    heading = rng.choice((0.0, rng.uniform(-math.pi, math.pi)))
+    max_bend = rng.choice((0.0, 15.0, 30.0, 45.0, 60.0)) if n_spans > 1 else 0.0
+    turns = [0.0] + [math.radians(rng.uniform(-max_bend, max_bend)) for _ in lengths[1:]]
+    height = rng.uniform(25, 60)
     foot = rng.choice((3.0, 4.0, 5.0))
-    n_wires = rng.choice((1, 1, 2))
-    lateral = rng.uniform(2.0, 5.0)
-    wires = (
-        [("sw", 0.0)] if n_wires == 1 else [("swl", round(lateral, 1)), ("swr", -round(lateral, 1))]
-    )
+    wires, conductor_lines = _wires(rng)
+    n_wires = len(wires)
     keep = rng.uniform(5, 15)
     spacing = rng.uniform(8, 25)
     while True:
@@ -82,7 +118,7 @@ def mission_yaml(seed: int, index: int) -> Generated:
             lengths[0] *= 0.85
     spacing = round(spacing, 1)
     count = n_wires * sum(_diverters(L, foot, keep, spacing) for L in lengths)
-    # Tower positions along the (possibly bent) line.
+    # Tower positions along the (possibly bent) line, on ground within ±15 m.
     pts = [(0.0, 0.0)]
     dirs = []
     ang = heading
@@ -91,22 +127,24 @@ def mission_yaml(seed: int, index: int) -> Generated:
         dirs.append((math.cos(ang), math.sin(ang)))
         x, y = pts[-1]
         pts.append((x + L * math.cos(ang), y + L * math.sin(ang)))
-    heights = [round(min(60.0, max(20.0, height + rng.uniform(-4, 4))), 1) for _ in pts]
+    spread = rng.choice((0.0, 5.0, 10.0, 15.0))
+    bases = [round(rng.uniform(-spread, spread), 1) for _ in pts]
+    heights = [round(min(60.0, max(25.0, height + rng.uniform(-6, 6))), 1) for _ in pts]
     towers = [
-        f"    - {{name: tw{k + 1}, position: [{_fmt(x)}, {_fmt(y)}], height: {h}, "
+        f"    - {{name: tw{k + 1}, position: [{_fmt(x)}, {_fmt(y)}, {b:g}], height: {h}, "
         f"footprint: [{foot:g}, {foot:g}]}}"
-        for k, ((x, y), h) in enumerate(zip(pts, heights, strict=True))
+        for k, ((x, y), b, h) in enumerate(zip(pts, bases, heights, strict=True))
     ]
-    sag = [round(rng.uniform(1.0, 0.015 * min(lengths) + 1.0), 1) for _ in wires]
+    sag = [round(rng.uniform(1.0, 0.012 * min(lengths) + 1.0), 1) for _ in wires]
     wire_lines = [
         f"    - {{name: {nm}, lateral: {lat:g}, height: 0, sag: {s:g}}}"
         for (nm, lat), s in zip(wires, sag, strict=True)
     ]
-    # Stations beside the line, at random places along it, on one side or both.
-    n_st = rng.choice((1, 2, 2, 3))
-    sides = rng.choice(("right", "left", "both"))
+    conductors = ("  conductors:\n" + "\n".join(conductor_lines) + "\n") if conductor_lines else ""
+    # Stations on both sides of the line, at random places along it, on their own ground.
+    n_st = rng.choice((2, 2, 3, 4))
     total = sum(lengths)
-    stations: list[tuple[str, tuple[float, float], float]] = []
+    stations: list[tuple[str, tuple[float, float], float, float]] = []
     for k in range(n_st):
         along = total * (k + rng.uniform(0.25, 0.75)) / n_st
         span = 0
@@ -114,19 +152,19 @@ def mission_yaml(seed: int, index: int) -> Generated:
             span += 1
         s_along = along - sum(lengths[:span])
         dx, dy = dirs[span]
-        side = {"right": -1, "left": 1, "both": 1 if k % 2 else -1}[sides]
-        off = side * rng.uniform(20, 80)
+        off = (1 if k % 2 else -1) * rng.uniform(25, 80)
         x0, y0 = pts[span]
         cx, cy = x0 + s_along * dx - off * dy, y0 + s_along * dy + off * dx
         half = rng.choice((5.0, 6.0, 8.0))
-        stations.append((f"rs{k + 1}", (cx, cy), half))
+        ground = round(_ground(pts, bases, cx, cy), 1)
+        stations.append((f"rs{k + 1}", (cx, cy), half, ground))
     station_lines = [
-        f"  - {{name: {nm}, min: [{_fmt(cx - h)}, {_fmt(cy - h)}, 0], "
-        f"max: [{_fmt(cx + h)}, {_fmt(cy + h)}, 2]}}"
-        for nm, (cx, cy), h in stations
+        f"  - {{name: {nm}, min: [{_fmt(cx - h)}, {_fmt(cy - h)}, {g:g}], "
+        f"max: [{_fmt(cx + h)}, {_fmt(cy + h)}, {g + 2:g}]}}"
+        for nm, (cx, cy), h, g in stations
     ]
     separation = rng.choice((3.0, 4.0, 5.0))
-    n_dr = rng.choice((2, 3, 3, 4))
+    n_dr = rng.choice((2, 3, 4, 5, 6, 8))
     n_res = rng.choice((0, 0, 1)) if n_dr > 2 else 0
     vh = round(rng.uniform(2.0, 6.0), 1)
     vz = round(rng.uniform(1.0, min(3.0, vh)), 1)
@@ -135,7 +173,7 @@ def mission_yaml(seed: int, index: int) -> Generated:
     per_station: dict[str, int] = {}
     drone_lines = []
     for k in range(n_dr):
-        nm, (cx, cy), h = stations[k % len(stations)]
+        nm, (cx, cy), h, g = stations[k % len(stations)]
         j = per_station.get(nm, 0)
         per_station[nm] = j + 1
         # Pads on a grid of the station, `separation` + 1 m apart, from its first corner.
@@ -147,29 +185,31 @@ def mission_yaml(seed: int, index: int) -> Generated:
         drone_lines.append(
             f"  - {{name: d{k + 1}, start: {nm}, capacity: {cap}, "
             f"max_velocity: [{vh:g}, {vh:g}, {vz:g}], max_acceleration: {acc:g}, "
-            f"pad: [{_fmt(px)}, {_fmt(py)}, 1]{role}}}"
+            f"pad: [{_fmt(px)}, {_fmt(py)}, {g + 1:g}]{role}}}"
         )
     install = rng.choice((3, 5, 8))
     refill = rng.choice((5, 10, 20))
     # Horizon: a crude estimate of the work per active drone, scaled from tight to generous.
     active = n_dr - n_res
     mean_off = sum(
-        min(math.dist(c, p) for p in pts) + total / (4 * n_st) for _, c, _ in stations
+        min(math.dist(c, p) for p in pts) + total / (4 * n_st) for _, c, _, _ in stations
     ) / len(stations)
     sorties = math.ceil(count / cap)
     work = (
         sorties * (2 * mean_off / vh + 2 * height / vz + refill)
         + count * (install + spacing / vh + 2)
     ) / active
-    factor = rng.choice((0.5, 0.8, 1.0, 1.3, 1.7, 2.5))
-    horizon = int(max(120.0, min(900.0, factor * work)) // 10 * 10)
+    factor = rng.choice((1.0, 1.3, 1.7, 2.5))
+    horizon = int(max(150.0, min(1200.0, factor * work)) // 10 * 10)
     objective = rng.choice(("distance", "distance", "makespan"))
     firmware = rng.choice(("ardupilot", "px4"))
-    xs = [p[0] for p in pts] + [c[0] for _, c, _ in stations]
-    ys = [p[1] for p in pts] + [c[1] for _, c, _ in stations]
+    altitude = rng.choice(("relative", "amsl"))
+    xs = [p[0] for p in pts] + [c[0] for _, c, _, _ in stations]
+    ys = [p[1] for p in pts] + [c[1] for _, c, _, _ in stations]
     lo = (min(xs) - 25, min(ys) - 25)
     hi = (max(xs) + 25, max(ys) + 25)
-    top = max(heights) + 20
+    floor = min([*bases, *(g for *_, g in stations)])
+    top = max(b + h for b, h in zip(bases, heights, strict=True)) + 20
     events = []
     if rng.random() < 0.3:
         t_ev = int(horizon * rng.uniform(0.15, 0.5))
@@ -183,18 +223,20 @@ def mission_yaml(seed: int, index: int) -> Generated:
             events.append(
                 f"  - {{name: ev1, kind: {kind}, target: s01_{wires[0][0]}_01, time: {t_ev}}}"
             )
-        elif n_st > 1:
+        else:
             events.append(f"  - {{name: ev1, kind: {kind}, station: rs{n_st}, time: {t_ev}}}")
+    ws_lo = f"{_fmt(lo[0])}, {_fmt(lo[1])}, {floor:g}"
+    ws_hi = f"{_fmt(hi[0])}, {_fmt(hi[1])}, {top:g}"
     text = f"""# Generated by bench/sweep.py (seed {seed}, mission {index}).
 mission: {name}
 origin: {{lat: {rng.uniform(36, 55):.4f}, lon: {rng.uniform(-8, 15):.4f}, alt: 100.0}}
-workspace: {{min: [{_fmt(lo[0])}, {_fmt(lo[1])}, 0], max: [{_fmt(hi[0])}, {_fmt(hi[1])}, {top:g}]}}
+workspace: {{min: [{ws_lo}], max: [{ws_hi}]}}
 powerline:
   towers:
 {chr(10).join(towers)}
   wires:
 {chr(10).join(wire_lines)}
-  spacing: {spacing:g} m
+{conductors}  spacing: {spacing:g} m
   keep_clear: {keep:.1f} m
   hold: {{size: [1.0, 1.0, 0.8], above: 1.5}}
   clearance: 0.5
@@ -205,19 +247,23 @@ drones:
 timing: {{horizon: {horizon} s, install: {install} s, refill: {refill} s, period: 1 s}}
 safety: {{separation: {separation:g} m, epsilon: 0.1 m}}
 objective: {{kind: {objective}, energy_weight: 0.01}}
-solver: {{assignment: {{time_limit: 20 s}}}}
-export: {{firmware: {firmware}, altitude_mode: relative, cruise_speed: {min(vh, 3.0):g} m/s}}
+solver: {{assignment: {{time_limit: 30 s}}}}
+export: {{firmware: {firmware}, altitude_mode: {altitude}, cruise_speed: {min(vh, 3.0):g} m/s}}
 """
     if events:
         text += "events:\n" + "\n".join(events) + "\n"
+    bends = [abs(math.degrees(t)) for t in turns[1:]]
     params: dict[str, object] = {
         "spans": len(lengths),
         "length_m": round(total, 1),
-        "bend": bend,
+        "span_m": f"{min(lengths):.0f}–{max(lengths):.0f}",
+        "bend_deg": round(max(bends, default=0.0), 1),
+        "heights_m": f"{min(heights):g}–{max(heights):g}",
+        "base_spread_m": round(max(bases) - min(bases), 1),
         "wires": n_wires,
+        "conductors": "flat" if conductor_lines else "default",
         "targets": count,
         "stations": n_st,
-        "sides": sides,
         "drones": n_dr,
         "reserve": n_res,
         "capacity": cap,
@@ -225,6 +271,7 @@ export: {{firmware: {firmware}, altitude_mode: relative, cruise_speed: {min(vh, 
         "horizon_factor": factor,
         "objective": objective,
         "firmware": firmware,
+        "altitude": altitude,
         "event": bool(events),
     }
     return Generated(name, text, params)
@@ -289,13 +336,38 @@ def _build_in_process(g: Generated, folder: Path, out: Path, timeout: float) -> 
     except subprocess.TimeoutExpired:
         res = {"outcome": "timeout", "codes": [], "message": f"over {timeout:g} s"}
     res.setdefault("seconds", round(time.perf_counter() - start, 2))
-    row: dict[str, object] = {"name": g.name, **g.params, **res}
+    codes = res.get("codes") or []
+    outcome = str(res["outcome"])
+    res["stage"] = (
+        STAGES.get(str(codes[0])[2], "?")
+        if outcome.startswith("diag:") and isinstance(codes, list) and codes
+        else outcome
+    )
+    row: dict[str, object] = {"name": g.name, **g.params, **res, **hold_gaps(path)}
     print(
         f"{g.name}: {row['outcome']} {row['seconds']} s "
         f"({g.params['targets']} targets, {g.params['horizon_s']} s) {row.get('codes')}",
         flush=True,
     )
     return row
+
+
+def hold_gaps(path: Path) -> dict[str, object]:
+    """The smallest free space at a hold box (m) under the old boxes and the new solids
+    (`bench.geometry_margins`), or nothing when the mission does not load."""
+    from bench.geometry_margins import box_gap, legacy_boxes, solids
+    from missionc.check.mission_file import load_mission
+    from missionc.diagnostics import MissionError
+
+    try:
+        m = load_mission(path)
+    except MissionError:
+        return {}
+    old, new = legacy_boxes(m), solids(m, conductors=True)
+    return {
+        "gap_old_m": round(min(box_gap(t.box, old) for t in m.targets), 3),
+        "gap_new_m": round(min(box_gap(t.box, new) for t in m.targets), 3),
+    }
 
 
 def run_sweep(
@@ -319,27 +391,52 @@ def run_sweep(
 
 def write_results(rows: list[dict[str, object]], n: int, seed: int) -> None:
     counts = Counter(str(r["outcome"]) for r in rows)
+    stages = Counter(str(r.get("stage", "?")) for r in rows)
     secs = sorted(float(str(r["seconds"])) for r in rows)
     RESULTS.mkdir(exist_ok=True)
     data = {"n": n, "seed": seed, "counts": dict(sorted(counts.items())), "missions": rows}
     (RESULTS / "sweep.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    gained = [
+        float(str(r["gap_new_m"])) - float(str(r["gap_old_m"])) for r in rows if "gap_new_m" in r
+    ]
     lines = [
-        f"# Sweep: {n} generated missions (seed {seed})",
+        f"# Geometry sweep: {n} generated missions (seed {seed})",
+        "",
+        f"`python -m bench.sweep --n {n} --seed {seed}` (see the module docstring). A build"
+        " is verified by the exact verifier and its autopilot paths are re-checked.",
+        "`gap`: the smallest free space at a hold box (m) with the axis-aligned 5 m boxes of"
+        " the old wire model and with the turned pieces, conductors and cross-arms of the new.",
         "",
         "| outcome | count |",
         "|---|---|",
         *(f"| {k} | {v} |" for k, v in sorted(counts.items())),
         "",
-        f"Build time: median {secs[len(secs) // 2]:.1f} s, max {secs[-1]:.1f} s." if secs else "",
+        "| stage of the outcome | count |",
+        "|---|---|",
+        *(f"| {k} | {v} |" for k, v in sorted(stages.items())),
         "",
-        "| mission | spans | targets | stations | drones | horizon s | objective | outcome | s |",
-        "|---|---|---|---|---|---|---|---|---|",
+        f"Build time: median {secs[len(secs) // 2]:.1f} s, max {secs[-1]:.1f} s." if secs else "",
+        f"Free space gained at the tightest hold: median {sorted(gained)[len(gained) // 2]:+.3f}"
+        f" m, least {min(gained):+.3f} m, most {max(gained):+.3f} m."
+        if gained
+        else "",
+        "",
+        "| mission | spans | span m | bend ° | heights m | bases ± m | wires | conductors "
+        "| targets | stations | drones | horizon s | outcome | stage | gap old | gap new | s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['name']} | {r['spans']} | {r['targets']} | {r['stations']} | {r['drones']} "
-            f"| {r['horizon_s']} | {r['objective']} | {r['outcome']} | {r['seconds']} |"
+            f"| {r['name']} | {r['spans']} | {r['span_m']} | {r['bend_deg']} | {r['heights_m']} "
+            f"| {r['base_spread_m']} | {r['wires']} | {r['conductors']} | {r['targets']} "
+            f"| {r['stations']} | {r['drones']} | {r['horizon_s']} | {r['outcome']} "
+            f"| {r.get('stage', '?')} | {r.get('gap_old_m', '–')} | {r.get('gap_new_m', '–')} "
+            f"| {r['seconds']} |"
         )
+    failures = [r for r in rows if r["outcome"] != "verified"]
+    if failures:
+        lines += ["", "## Not verified", ""]
+        lines += [f"- {r['name']} ({r['outcome']}): {r.get('message', '')}" for r in failures]
     (RESULTS / "sweep.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
@@ -348,7 +445,7 @@ def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     p.add_argument("--n", type=int, default=30)
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--timeout", type=float, default=180.0)
+    p.add_argument("--timeout", type=float, default=600.0)
     p.add_argument("--jobs", type=int, default=1, help="builds at a time")
     p.add_argument("--keep", type=Path, default=None, help="keep the mission files here")
     p.add_argument("--one", nargs=2, metavar=("FILE", "OUT"), help=argparse.SUPPRESS)

@@ -47,12 +47,14 @@ COLUMN_REACH = 3.0
 @dataclass(frozen=True, slots=True)
 class Room:
     """The best margin a drone can keep in a hold box: `low` ≤ best ≤ `high`, reached near
-    `point`, and what limits it there (`hold`, `workspace` or an obstacle's name)."""
+    `point`, what limits it there (`hold`, `workspace` or an obstacle's name) and the
+    obstacle nearest there (None without obstacles near the box)."""
 
     low: float
     high: float
     point: tuple[float, float, float]
     limit: str
+    obstacle: str | None = None
 
 
 class ObstacleIndex:
@@ -134,7 +136,9 @@ def hold_room(box: Box, ws: Box, obstacles: Sequence[Obstacle] | ObstacleIndex, 
         offsets = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
         cells = (cells[:, None, :] + offsets[None, :, :] * half[None, None, :]).reshape(-1, 3)
     p = (float(best_p[0]), float(best_p[1]), float(best_p[2]))
-    return Room(best_v, high, p, m.name(best_j))
+    t = m.terms(best_p[None, :])[0]
+    nearest = m.name(2 + int(np.argmin(t[2:]))) if t.size > 2 else None
+    return Room(best_v, high, p, m.name(best_j), nearest)
 
 
 def _raised(box: Box, dz: float) -> Box:
@@ -175,8 +179,9 @@ def _hold_diagnostics(mission: Mission, eps: float, tol: float) -> list[Diagnost
         room = hold_room(t.box, mission.workspace, index, tol)
         if room.high >= eps:
             continue
-        ob = by_name.get(room.limit)
-        if ob is not None:
+        alone = hold_room(t.box, mission.workspace, (), tol)  # without the obstacles
+        ob = by_name.get(room.obstacle or "")
+        if ob is not None and alone.low >= eps:  # the obstacles take the room
             dz = _raise_needed(t.box, mission.workspace, index, tol, eps)
             out.append(
                 Diagnostic(
@@ -190,9 +195,10 @@ def _hold_diagnostics(mission: Mission, eps: float, tol: float) -> list[Diagnost
                 )
             )
             continue
+        thin = min(t.box.size) < 2 * eps
         why = (
             f"the box is {min(t.box.size):.2f} m thin, less than 2·ε"
-            if room.limit == "hold"
+            if thin
             else f"the workspace's faces leave no point ε + path tolerance = {eps + tol:.2f} m "
             "inside it"
         )
@@ -200,10 +206,10 @@ def _hold_diagnostics(mission: Mission, eps: float, tol: float) -> list[Diagnost
             Diagnostic(
                 "MC223",
                 f"no drone can reach target `{t.name}` within its limits: {why} "
-                f"(best margin at most {room.high:.3f} m, ε = {eps:g} m)",
+                f"(best margin at most {alone.high:.3f} m, ε = {eps:g} m)",
                 t.span,
                 hint="enlarge the hold box"
-                if room.limit == "hold"
+                if thin
                 else "enlarge the workspace around the target, or move the target inside it",
             )
         )

@@ -158,6 +158,7 @@ def verification_section(verdict: Verdict) -> Json:
             "robustness": _num(c.robustness),
             "worst_time": _num(c.worst_time),
             "drone": c.drone,
+            "region": c.region,
         }
         for c in verdict.clauses
     }
@@ -179,6 +180,15 @@ def verification_section(verdict: Verdict) -> Json:
         "sample_period": verdict.sample_period,
         "clauses": clauses,
         "limits": limits,
+        "clearances": {
+            c.kind: {
+                "margin": _num(c.margin),
+                "obstacle": c.obstacle,
+                "drone": c.drone,
+                "time": _num(c.time),
+            }
+            for c in verdict.clearances
+        },
     }
 
 

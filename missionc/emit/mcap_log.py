@@ -335,8 +335,21 @@ def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, s
                         src,
                     )
                 )
+    for cl in verdict.clearances:
+        out.append(
+            _log(
+                max(cl.time, 0.0),
+                LOG_INFO,
+                f"closest to a {cl.kind} obstacle: {cl.margin:.3f} m ({cl.drone}, {cl.obstacle})",
+                "verify",
+                0,
+                src,
+            )
+        )
     for c in sorted(verdict.clauses, key=lambda c: c.name):
         who = f" ({c.drone})" if c.drone else ""
+        if c.region and c.name.startswith("obs["):
+            who += f", nearest obstacle {c.region}"
         level = LOG_INFO if c.robustness >= verdict.epsilon else LOG_WARNING
         rob = f"{c.robustness:.4f}" if math.isfinite(c.robustness) else str(c.robustness)
         t_worst = c.worst_time if math.isfinite(c.worst_time) else 0.0

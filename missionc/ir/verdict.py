@@ -9,12 +9,14 @@ from missionc.diagnostics import Diagnostic
 
 @dataclass(frozen=True, slots=True)
 class ClauseResult:
-    """Exact robustness of one named clause, where (time, drone) it is worst."""
+    """Exact robustness of one named clause, where (time, drone) it is worst, and the region
+    whose predicate decides it (for obs[d]: the obstacle the drone comes closest to)."""
 
     name: str
     robustness: float
     worst_time: float
     drone: str | None
+    region: str | None = None
 
     @property
     def satisfied(self) -> bool:
@@ -37,6 +39,18 @@ class LimitCheck:
 
 
 @dataclass(frozen=True, slots=True)
+class Clearance:
+    """The closest any drone comes to an obstacle of one kind: its outside margin (m, ≤ the
+    distance), the obstacle, the drone and the time."""
+
+    kind: str
+    margin: float
+    obstacle: str
+    drone: str
+    time: float
+
+
+@dataclass(frozen=True, slots=True)
 class Verdict:
     """The verifier's answer: satisfied iff robustness ≥ ε, every limit holds and the checks
     between samples found nothing; `diagnostics` holds every finding (MC4xx), empty if so."""
@@ -48,3 +62,5 @@ class Verdict:
     clauses: tuple[ClauseResult, ...]
     limits: tuple[LimitCheck, ...]
     diagnostics: tuple[Diagnostic, ...] = ()
+    clearances: tuple[Clearance, ...] = ()
+    """Per obstacle kind, the closest approach of the drones (`missionc.verify.clearance`)."""

@@ -30,8 +30,10 @@ from missionc.ir.stl import (
     BooleanPredicate,
     Clause,
     Eventually,
+    InBox,
     Not,
     Or,
+    OutBox,
     SpatialPredicate,
     Spec,
     StlFormula,
@@ -47,6 +49,9 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 _GATHER_LIMIT = 4_000_000
+
+Trace = tuple[float, int, str | None, str | None]
+"""(value, critical sample, drone, region) of a formula's decisive predicate."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -259,11 +264,12 @@ class Evaluator(Sampler):
         return res
 
     # ------------------------------------------------------------------ critical samples
-    def trace(self, f: StlFormula, k: int) -> tuple[float, int, str | None]:
-        """(robustness at k, the sample that decides it, the drone of its predicate)."""
+    def trace(self, f: StlFormula, k: int) -> Trace:
+        """(robustness at k, the sample that decides it, the drone and the region of its
+        predicate)."""
         if isinstance(f, Not):
-            v, kk, d = self.trace(f.child, k)
-            return -v, kk, d
+            v, kk, d, r = self.trace(f.child, k)
+            return -v, kk, d, r
         if isinstance(f, And | Or):
             # values at k (short-circuit makes most children cheap), then follow the decisive one
             at_k = np.array([k], dtype=np.int64)
@@ -275,7 +281,7 @@ class Evaluator(Sampler):
             is_min = isinstance(f, Always)
             hi = min(k + ib, self.k - 1)
             if k + ia > hi:
-                return (np.inf if is_min else -np.inf), k, None
+                return (np.inf if is_min else -np.inf), k, None, None
             rng = np.arange(k + ia, hi + 1, dtype=np.int64)
             vals = self.at(f.child, rng)
             j = int(np.argmin(vals) if is_min else np.argmax(vals))
@@ -283,13 +289,14 @@ class Evaluator(Sampler):
         if isinstance(f, Until):
             return self._trace_until(f, k)
         value = float(self.predicate(f, np.array([k], dtype=np.int64))[0])
-        return value, k, drone_of(f)
+        region = f.region if isinstance(f, InBox | OutBox) else None
+        return value, k, drone_of(f), region
 
-    def _trace_until(self, f: Until, k: int) -> tuple[float, int, str | None]:
+    def _trace_until(self, f: Until, k: int) -> Trace:
         ia, ib = sample_span(f.interval.lo, f.interval.hi, self.ts)
         hi = min(k + ib, self.k - 1)
         if ia > ib or k + ia > hi:
-            return -np.inf, k, None
+            return -np.inf, k, None, None
         rng = np.arange(k, hi + 1, dtype=np.int64)
         phi = self.at(f.left, rng)
         psi = self.at(f.right, rng)
@@ -303,10 +310,10 @@ class Evaluator(Sampler):
 
 
 def evaluate_clause(clause: Clause, ev: Evaluator) -> ClauseResult:
-    """Robustness of one clause at t = 0 with its critical time and drone."""
-    value, k, drone = ev.trace(clause.formula, 0)
+    """Robustness of one clause at t = 0 with its critical time, drone and region."""
+    value, k, drone, region = ev.trace(clause.formula, 0)
     t = float(ev.s.times[min(k, ev.k - 1)])
-    return ClauseResult(clause.name, float(value), t, drone if drone else clause.drone)
+    return ClauseResult(clause.name, float(value), t, drone if drone else clause.drone, region)
 
 
 def evaluate(spec: Spec, signals: Signals) -> SpecResult:

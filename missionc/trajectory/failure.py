@@ -5,8 +5,10 @@ labels of its tightest margins) and the group's dense positions. Output: the MC4
 diagnostic, naming
 - where: the hold at a target, or the leg between two of the plan's stops (take-off,
   targets, landing), with its times and sortie, found from the time of the tightest margin;
-- whose fault: the solver's when IPOPT did not converge; the geometry's when a hold box at
-  that place leaves less than ε of room (`missionc.check.feasibility.hold_room`, the bound
+- whose fault: the plan's when IPOPT finds the hard rows infeasible (ρ is free, so only the
+  drone's limits, pins and columns in the plan's times can be); the solver's when IPOPT did
+  not converge otherwise; the geometry's when a hold box at that place leaves less than ε
+  of room (`missionc.check.feasibility.hold_room`, the bound
   `missionc check` tests); otherwise the trajectory's: the geometry leaves room at the
   leg's ends, and the optimiser found no path that keeps ε in the time the plan gives.
 """
@@ -31,6 +33,9 @@ from missionc.trajectory.epigraph import GroupSolution
 from missionc.vehicle.autopilot_path import autopilot_margin
 
 FloatArray = NDArray[np.float64]
+
+INFEASIBLE = ("Infeasible_Problem_Detected",)
+"""IPOPT's statuses that mean the NLP's hard rows (ρ is free) cannot all hold."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,8 +99,13 @@ def _worst_time(
 
 def _fault(mission: Mission, sol: GroupSolution, where: Place | None) -> str:
     """Whose fault: the solver's, the geometry's, or the trajectory's (module docstring)."""
+    if sol.report.status in INFEASIBLE:
+        return (
+            "the plan is at fault: no trajectory keeps the drone's limits, its pins and its "
+            "take-off and landing columns in the times the plan gives"
+        )
     if not sol.report.success:
-        return f"the solver is at fault: IPOPT returned {sol.report.status}"
+        return "the solver is at fault: it did not converge"
     eps, tol = mission.safety.epsilon, autopilot_margin(mission)
     if where is None or not where.targets:
         return (

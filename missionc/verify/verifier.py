@@ -7,6 +7,7 @@
    per clause with its worst time and drone (`missionc.stl.robustness.evaluate`).
 3. Safety between samples (`check_safety`): obstacle slab test, closest approach of pairs.
 4. Velocity and acceleration limits on the continuous profile (`check_limits`).
+5. The closest approach to each kind of obstacle (`clearances`: conductors apart from wires).
 
 Findings become diagnostics: MC401 (a clause below ε), MC402, MC405, MC406 (between samples),
 MC403 (limits). `require_verified` raises them as MissionError.
@@ -27,6 +28,7 @@ from missionc.stl.lower import lower
 from missionc.stl.robustness import SpecResult, evaluate
 from missionc.stl.signals import Signals, signals_from_plan
 from missionc.vehicle.primitives import sample
+from missionc.verify.clearance import clearances
 from missionc.verify.limits import check_limits
 from missionc.verify.safety import check_safety
 
@@ -100,6 +102,7 @@ def check(
         clauses=result.clauses,
         limits=tuple(limits),
         diagnostics=tuple(diags),
+        clearances=clearances(mission, signals.times, signals.positions),
     )
 
 

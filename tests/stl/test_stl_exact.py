@@ -35,7 +35,7 @@ def test_random_formulas_match_bruteforce(seed: int) -> None:
         assert _close(float(fast[k]), rho(f, sig, k)), (seed, k, f)
     for i, k in enumerate(sub):
         assert _close(float(sparse[i]), float(fast[k]))
-    value, kk, _ = Evaluator(sig).trace(f, 0)
+    value, kk, _, _ = Evaluator(sig).trace(f, 0)
     assert _close(value, float(fast[0]))
     assert 0 <= kk < sig.n_samples
 

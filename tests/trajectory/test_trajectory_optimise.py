@@ -91,6 +91,9 @@ def test_impossible_plan_names_the_target() -> None:
         optimise(m, bad)
     (diag,) = [d for d in e.value.diagnostics if d.code == "MC404"]
     assert "`tr`" in diag.message and "`d1`" in diag.message
+    # where (the hold, its times, its sortie) and whose fault (the plan's: 2 s to get there)
+    assert "failed at the hold at `tr` (2–5 s, sortie 0)" in diag.message
+    assert "the plan is at fault" in diag.message
 
 
 def test_smooth_formulation_verifies() -> None:
