@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from missionc.ir.mission import ObjectiveKind
-from missionc.ir.plan import DronePlan, Plan, Sortie, SolveStatus, Visit
+from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie, Visit
 from missionc.trajectory.failure import place
 
 

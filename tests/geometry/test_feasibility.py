@@ -35,7 +35,7 @@ def test_hold_too_close_to_the_wire_is_diagnosed_with_its_numbers() -> None:
     assert old in LINE
     errs = _errors(LINE.replace(old, "hold: {size: [1.0, 1.0, 0.3], above: 0.7}"))
     assert errs and {c for c, _, _ in errs} == {"MC221"}
-    code, message, hint = errs[0]
+    _code, message, hint = errs[0]
     assert re.search(r"leaves at most 0\.0\d\d m of margin", message), message
     assert "obstacle `s01_sw_w" in message and "(wire)" in message
     assert "ε + path tolerance = 0.35 m" in message
@@ -83,12 +83,18 @@ def test_hold_room_bounds_the_best_margin(seed: int) -> None:
     t = m.targets[int(rng.integers(len(m.targets)))]
     # lower the box into the wire's clearance so the obstacles limit it
     dz = -float(rng.uniform(0.3, 0.9))
-    box = Box((t.box.lo[0], t.box.lo[1], t.box.lo[2] + dz), (t.box.hi[0], t.box.hi[1], t.box.hi[2] + dz))
+    box = Box(
+        (t.box.lo[0], t.box.lo[1], t.box.lo[2] + dz), (t.box.hi[0], t.box.hi[1], t.box.hi[2] + dz)
+    )
     room = hold_room(box, m.workspace, ObstacleIndex(m.obstacles), tol)
     g = np.linspace(0.0, 1.0, 21)
-    pts = np.stack(
-        np.meshgrid(*(box.lo[i] + g * (box.hi[i] - box.lo[i]) for i in range(3)), indexing="ij")
-    ).reshape(3, -1).T
+    pts = (
+        np.stack(
+            np.meshgrid(*(box.lo[i] + g * (box.hi[i] - box.lo[i]) for i in range(3)), indexing="ij")
+        )
+        .reshape(3, -1)
+        .T
+    )
     lo, hi = np.asarray(box.lo), np.asarray(box.hi)
     f = np.minimum(pts - lo, hi - pts).min(axis=1)
     for o in m.obstacles:

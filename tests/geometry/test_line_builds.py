@@ -69,18 +69,14 @@ def test_conductors_are_obstacles_in_the_ir_the_scene_and_the_verdict(
             json.loads(m.data) for _s, _c, m in make_reader(f).iter_messages(topics=["/scene"])
         )
     ents = {e["id"]: e for e in scene["entities"]}
-    pieces = [
-        o.name for o in mission.obstacles if o.kind is ObstacleKind.CONDUCTOR
-    ]
+    pieces = [o.name for o in mission.obstacles if o.kind is ObstacleKind.CONDUCTOR]
     for name in pieces:
         ent = ents[f"obstacle/{name}"]
         assert ent["metadata"] == [{"key": "kind", "value": "conductor"}]
         assert ent["cubes"][0]["pose"]["orientation"]["w"] < 1.0  # turned with the span
     assert any(k.startswith("wire/s01_L") for k in ents)
     # the verdict: how close the drones came to the conductors, and to the wire
-    clear = json.loads((result.folder / "manifest.json").read_bytes())["verification"][
-        "clearances"
-    ]
+    clear = json.loads((result.folder / "manifest.json").read_bytes())["verification"]["clearances"]
     assert clear["conductor"]["obstacle"] in pieces
     assert clear["conductor"]["margin"] > mission.safety.epsilon
     assert clear["wire"]["margin"] < clear["conductor"]["margin"]
