@@ -50,10 +50,13 @@ def not_a_build(where: str, problem: str) -> MissionError:
 
 @dataclass(frozen=True, slots=True)
 class Box2:
-    """An axis-aligned box of the scene: lower and upper corner (east, north, up)."""
+    """An axis-aligned box of the scene: lower and upper corner (east, north, up); for a
+    turned cube its bounding box, and `outline` the cube's outline seen from above (the
+    convex hull of its corners, east/north)."""
 
     lo: tuple[float, float, float]
     hi: tuple[float, float, float]
+    outline: tuple[tuple[float, float], ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,14 +91,40 @@ def _json(files: Mapping[str, bytes], rel: str, where: str) -> Any:
         raise not_a_build(where, f"`{rel}` is not JSON ({exc})") from None
 
 
+def _hull(pts: FloatArray) -> tuple[tuple[float, float], ...]:
+    """Convex hull of 2-D points, counter-clockwise (monotone chain)."""
+    ps = sorted({(round(float(x), 9), round(float(y), 9)) for x, y in pts})
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2 and (
+                (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])
+            ) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(ps), half(ps[::-1])
+    return tuple(lower[:-1] + upper[:-1])
+
+
 def _cube_box(cube: Mapping[str, Any]) -> Box2:
-    """The axis-aligned outline of a cube (of a turned cube: its bounding box)."""
+    """The axis-aligned outline of a cube (of a turned cube: its bounding box and its
+    outline from above)."""
     c, s = cube["pose"]["position"], cube["size"]
-    m = np.abs(np.asarray(quaternion_matrix(cube["pose"]["orientation"]), dtype=np.float64))
-    half = m @ np.asarray([s["x"], s["y"], s["z"]], dtype=np.float64) / 2
+    q = cube["pose"]["orientation"]
+    m = np.asarray(quaternion_matrix(q), dtype=np.float64)
+    size = np.asarray([s["x"], s["y"], s["z"]], dtype=np.float64)
+    half = np.abs(m) @ size / 2
     lo = (float(c["x"] - half[0]), float(c["y"] - half[1]), float(c["z"] - half[2]))
     hi = (float(c["x"] + half[0]), float(c["y"] + half[1]), float(c["z"] + half[2]))
-    return Box2(lo, hi)
+    if q["w"] == 1.0:
+        return Box2(lo, hi)
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    corners = np.asarray([c["x"], c["y"], c["z"]]) + (signs * size / 2) @ m.T
+    return Box2(lo, hi, _hull(corners[:, :2]))
 
 
 def _points(line: Mapping[str, Any]) -> FloatArray:

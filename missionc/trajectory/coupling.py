@@ -129,7 +129,16 @@ def solve_refined(
         )
         if not _neglected_tighter(mission, clauses, sol, dense, terms):
             break
-        update_terms(terms, clauses, group, dense, stride, settings.nearness, reference=reference)
+        update_terms(
+            terms,
+            clauses,
+            group,
+            dense,
+            stride,
+            settings.nearness,
+            reference=reference,
+            sample_period=t.sample_period,
+        )
         sol = solve({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol
 

@@ -31,6 +31,25 @@ class Nearness:
     near_workspace: float = 3.0
     near_obstacle: float = 3.0
     near_pair: float = 3.0
+    reference_window: float = 30.0
+    """s: how far before or after a sample its reference point is looked for
+    (`aligned_reference`)."""
+
+
+def aligned_reference(p: FloatArray, ref: FloatArray, mask: BoolArray, window: int) -> FloatArray:
+    """For each masked sample of p [K, 3], the point of the reference path ref [K, 3] nearest
+    to it among the reference's samples up to `window` before or after its run (elsewhere
+    ref itself). The solution runs ahead of or behind its guess by seconds, and the face a
+    path takes past an obstacle is a matter of where it passes, not when: a solution that
+    crosses a wire some seconds before its guess does is read against the guess's crossing
+    (over the top), not against where the guess then is (beside the line)."""
+    out = ref.copy()
+    for a, b in _runs(mask):
+        lo, hi = max(0, a - window), min(ref.shape[0], b + window)
+        cand = ref[lo:hi]
+        d = np.sum((p[a:b, None, :] - cand[None, :, :]) ** 2, axis=2)
+        out[a:b] = cand[np.argmin(d, axis=1)]
+    return out
 
 
 def near_solid(p: FloatArray, obs: OutBox, within: float) -> BoolArray:
@@ -108,10 +127,13 @@ def update_terms(
     near: Nearness,
     threshold_scale: float = 1.0,
     reference: Mapping[str, FloatArray] | None = None,
+    sample_period: float = 0.05,
 ) -> int:
     """Add the terms the positions `dense` (every drone, [K, 3]) come near; returns how many
     were added. Faces already chosen are kept; new obstacle faces fall back on the faces of
-    the drone's `reference` positions [K, 3] (its initial guess) where `choose_faces` says."""
+    the drone's `reference` positions [K, 3] (its initial guess, read where it passes
+    nearest: `aligned_reference`) where `choose_faces` says."""
+    window = max(1, round(near.reference_window / sample_period))
     added = 0
     for name in free:
         ws = clauses.workspace[name]
@@ -136,7 +158,11 @@ def update_terms(
                 faces = np.full(p.shape[0], -1, dtype=np.int64)
             fresh = close & (faces < 0)
             if fresh.any():
-                ref_m = None if ref is None else face_margins(obs.exact, ref)
+                ref_m = (
+                    None
+                    if ref is None
+                    else face_margins(obs.exact, aligned_reference(p, ref, fresh, window))
+                )
                 chosen = choose_faces(face_margins(obs.exact, p), fresh, ref_m)
                 faces = np.where(fresh, chosen, faces)
                 added += int(fresh.sum())

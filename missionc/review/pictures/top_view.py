@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from matplotlib.patches import Rectangle
+from matplotlib.patches import Polygon, Rectangle
 
 from missionc.review.build_data import Box2, BuildData
 from missionc.review.pictures.paths import flight_paths, target_drones
@@ -24,7 +24,10 @@ from missionc.review.pictures.style import (
 )
 
 
-def _rect(box: Box2, **kw: Any) -> Rectangle:
+def _rect(box: Box2, **kw: Any) -> Rectangle | Polygon:
+    """The box from above: its outline when it is turned, else its rectangle."""
+    if box.outline:
+        return Polygon(box.outline, closed=True, **kw)
     return Rectangle((box.lo[0], box.lo[1]), box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], **kw)
 
 
