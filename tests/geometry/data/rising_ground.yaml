@@ -1,7 +1,12 @@
 # Three spans over rising ground: tower bases 0, 7, 13 and 20 m above the origin's level,
-# two 30° bends and one shield wire: the line of issue 17's second case (MC404 at the
-# elevated bend tower with the old wire boxes). Stations stand on the ground where they
-# are, so their boxes start at the ground's altitude.
+# two 30° bends and one shield wire: the line of issue 17's second case. Stations stand on
+# the ground where they are, so their boxes start at the ground's altitude, and altitudes
+# are exported AMSL. The assignment runs to optimality (a time limit cut on a busy machine
+# would give another plan each time). rising_ground_d1.plan.json is the plan of d1 such a
+# cut gave: from the last diverters of the first span over the elevated bend tower to the
+# second span and back across the line to its station, the leg that stuck in the wire
+# (MC404, −0.86 m) when the obstacle faces of a run were read from the guess at the same
+# instant instead of where it passes nearest.
 mission: rising_ground
 origin: {lat: 47.3769, lon: 8.5417, alt: 410.0}
 workspace: {min: [-30, -60, 0], max: [640, 380, 85]}
@@ -35,4 +40,5 @@ drones:
 timing: {horizon: 15 min, install: 5 s, refill: 10 s, period: 1 s, sample: 0.05 s}
 safety: {separation: 5 m, epsilon: 0.1 m}
 objective: {kind: distance, energy_weight: 0.01}
+solver: {assignment: {time_limit: 300 s}}
 export: {firmware: px4, altitude_mode: amsl, cruise_speed: 3 m/s}
