@@ -1,6 +1,7 @@
 """Geometry sweep: whole builds of random but realistic power-line missions.
 
-Input: a count and a seed (`python -m bench.sweep --n N --seed S [--timeout S] [--keep DIR]`).
+Input: a count and a seed (`python -m bench.sweep --n N --seed S [--first I] [--timeout S]
+[--jobs J] [--keep DIR]`; `--first` starts at mission I, to split one sweep across runs).
 Output: bench/results/sweep.json and sweep.md: per mission its parameters, outcome class,
 stage, diagnostic codes, build time and the free space at its hold boxes under the old and
 the new wire model (`bench.geometry_margins`), and the counts per class.
@@ -371,16 +372,16 @@ def hold_gaps(path: Path) -> dict[str, object]:
 
 
 def run_sweep(
-    n: int, seed: int, timeout: float, keep: Path | None, jobs: int = 1
+    n: int, seed: int, timeout: float, keep: Path | None, jobs: int = 1, first: int = 0
 ) -> list[dict[str, object]]:
-    """Generate and build `n` missions, each in a subprocess with `timeout` seconds, `jobs`
-    at a time (rows in mission order)."""
+    """Generate and build `n` missions from index `first`, each in a subprocess with
+    `timeout` seconds, `jobs` at a time (rows in mission order)."""
     from concurrent.futures import ThreadPoolExecutor
 
     with tempfile.TemporaryDirectory() as tmp:
         folder = keep or Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
-        gens = [mission_yaml(seed, i) for i in range(n)]
+        gens = [mission_yaml(seed, i) for i in range(first, first + n)]
         with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
             futures = [
                 pool.submit(_build_in_process, g, folder, Path(tmp) / "out" / g.name, timeout)
@@ -447,13 +448,14 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--timeout", type=float, default=600.0)
     p.add_argument("--jobs", type=int, default=1, help="builds at a time")
+    p.add_argument("--first", type=int, default=0, help="index of the first mission")
     p.add_argument("--keep", type=Path, default=None, help="keep the mission files here")
     p.add_argument("--one", nargs=2, metavar=("FILE", "OUT"), help=argparse.SUPPRESS)
     args = p.parse_args([] if argv is None and __name__ != "__main__" else argv)
     if args.one:
         print(json.dumps(build_one(*args.one)))
         return
-    rows = run_sweep(args.n, args.seed, args.timeout, args.keep, args.jobs)
+    rows = run_sweep(args.n, args.seed, args.timeout, args.keep, args.jobs, args.first)
     write_results(rows, args.n, args.seed)
 
 
