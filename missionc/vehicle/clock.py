@@ -1,10 +1,11 @@
 """The mission clock: times in seconds as waypoint indices (every period T) and sample
 indices (every sample period T_s).
 
-Input: times and the mission's `Timing` (or its two periods). Output: integer indices. Every
-rounding of a time to periods or samples is written here once, with its tolerance: plan
-times are exact multiples of T (`periods_in` refuses any other), durations round up to whole
-periods (`periods`) and elapsed times down (`periods_down`), STL intervals cover the samples
+Input: times and the mission's `Timing` (or its two periods). Output: integer indices (or
+times on the period grid). Every rounding of a time to periods or samples is written here
+once, with its tolerance: plan times are exact multiples of T (`periods_in` refuses any
+other), durations round up to whole periods (`periods`; `ceil_to_period` in seconds) and
+elapsed times down (`periods_down`; `floor_to_period`), STL intervals cover the samples
 inside them (`sample_span`), and a dense time is its nearest sample (`nearest_index`).
 """
 
@@ -64,6 +65,16 @@ def periods(seconds: FloatArray | float, period: float) -> NDArray[np.int64]:
 def periods_down(seconds: float, period: float) -> int:
     """Whole periods elapsed at `seconds` (rounded down, a hair of tolerance)."""
     return math.floor(seconds / period + ROUND_TOLERANCE)
+
+
+def ceil_to_period(seconds: float, period: float) -> float:
+    """The first multiple of the period at or after `seconds` (`periods`, in seconds)."""
+    return int(periods(seconds, period)) * period
+
+
+def floor_to_period(seconds: float, period: float) -> float:
+    """The last multiple of the period at or before `seconds` (`periods_down`, in seconds)."""
+    return periods_down(seconds, period) * period
 
 
 def sample_span(lo: float, hi: float, sample_period: float) -> tuple[int, int]:

@@ -9,7 +9,9 @@ import pytest
 
 from missionc.ir.mission import Timing
 from missionc.vehicle.clock import (
+    ceil_to_period,
     divides,
+    floor_to_period,
     n_periods,
     nearest_index,
     periods,
@@ -43,6 +45,17 @@ def test_durations_round_up_and_elapsed_times_down() -> None:
     assert periods(np.array([0.0, 0.5, 1.0]), 0.5).tolist() == [0, 1, 2]
     assert periods_down(2.9999999999, 1.0) == 3
     assert periods_down(2.999, 1.0) == 2
+
+
+def test_times_round_to_the_period_grid_the_same_way() -> None:
+    assert ceil_to_period(4.0000000001, 2.0) == 4.0  # within the tolerance
+    assert ceil_to_period(4.001, 2.0) == 6.0
+    assert ceil_to_period(0.0, 2.0) == 0.0
+    assert floor_to_period(5.9999999999, 2.0) == 6.0
+    assert floor_to_period(5.999, 2.0) == 4.0
+    for t in (0.3, 1.7, 47.9, 48.0):
+        assert ceil_to_period(t, 0.5) == int(periods(t, 0.5)) * 0.5
+        assert floor_to_period(t, 0.5) == periods_down(t, 0.5) * 0.5
 
 
 def test_an_interval_covers_the_samples_inside_it() -> None:
