@@ -9,7 +9,6 @@ work after the event.
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
@@ -20,9 +19,10 @@ from missionc.ir.events import Event
 from missionc.ir.mission import DroneRole, Mission, Vec3
 from missionc.ir.plan import DronePlan, Sortie
 from missionc.ir.trajectory import Trajectory
-from missionc.replan.fleet_state import DroneState, ceil_period, position_at
+from missionc.replan.fleet_state import DroneState, position_at
 from missionc.replan.reassign import Candidate
 from missionc.trajectory.guess import obstacle_set
+from missionc.vehicle.clock import ceil_to_period, floor_to_period
 from missionc.vehicle.legtime import axis_time
 from missionc.vehicle.takeoff_landing import landing_spot
 
@@ -56,9 +56,7 @@ class Applied:
 
     @property
     def t_pin(self) -> float:
-        return math.floor(self.time / self.mission.timing.period + 1e-9) * (
-            self.mission.timing.period
-        )
+        return floor_to_period(self.time, self.mission.timing.period)
 
 
 def leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
@@ -113,8 +111,8 @@ def candidates(
             if last.end_station not in stations:
                 continue
             ready = max(
-                ceil_period(last.land + timing.t_refill, timing.period),
-                ceil_period(t, timing.period),
+                ceil_to_period(last.land + timing.t_refill, timing.period),
+                ceil_to_period(t, timing.period),
             )
             pad = position_at(traj.drone(d.name), timing.period, timing.sample_period, last.land)
             box = mission.station(last.end_station).box
@@ -131,5 +129,5 @@ def candidates(
             out.append(Candidate(d.name, last.end_station, pad, ready))
         elif d.start in stations:
             wait = reserve_delay if d.role is DroneRole.RESERVE else 0.0
-            out.append(Candidate(d.name, d.start, d.pad, ceil_period(t + wait, timing.period)))
+            out.append(Candidate(d.name, d.start, d.pad, ceil_to_period(t + wait, timing.period)))
     return tuple(out)

@@ -8,7 +8,6 @@ flight (or None on the ground) and when and where the drone can next take off.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,6 +15,7 @@ import numpy as np
 from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import Plan, Sortie
 from missionc.ir.trajectory import DroneTrajectory, Trajectory
+from missionc.vehicle.clock import ceil_to_period, nearest_index
 from missionc.vehicle.primitives import sample
 
 
@@ -41,19 +41,14 @@ class DroneState:
 def position_at(traj: DroneTrajectory, period: float, sample_period: float, t: float) -> Vec3:
     """Position of the primitive path at t (the nearest dense sample)."""
     times, p, _, _ = sample(traj, period, sample_period)
-    k = int(np.clip(round(t / sample_period), 0, len(times) - 1))
+    k = int(np.clip(nearest_index(t, sample_period), 0, len(times) - 1))
     return (float(p[k, 0]), float(p[k, 1]), float(p[k, 2]))
 
 
 def _velocity_at(traj: DroneTrajectory, period: float, sample_period: float, t: float) -> Vec3:
     times, _, v, _ = sample(traj, period, sample_period)
-    k = int(np.clip(round(t / sample_period), 0, len(times) - 1))
+    k = int(np.clip(nearest_index(t, sample_period), 0, len(times) - 1))
     return (float(v[k, 0]), float(v[k, 1]), float(v[k, 2]))
-
-
-def ceil_period(t: float, period: float) -> float:
-    """The first multiple of the period at or after t."""
-    return math.ceil(t / period - 1e-9) * period
 
 
 def _in_flight(sorties: tuple[Sortie, ...], t: float) -> Sortie | None:
@@ -85,9 +80,9 @@ def drone_state(
                 payload = d.capacity
     finished = bool(sorties) and t >= sorties[-1].land
     if sorties:
-        free_at = ceil_period(sorties[-1].land + timing.t_refill, timing.period)
+        free_at = ceil_to_period(sorties[-1].land + timing.t_refill, timing.period)
     else:
-        free_at = ceil_period(t, timing.period)
+        free_at = ceil_to_period(t, timing.period)
     return DroneState(
         drone=drone,
         time=t,
@@ -97,7 +92,7 @@ def drone_state(
         installed=installed,
         sortie=flying.index if flying is not None else None,
         station=station,
-        free_at=max(free_at, ceil_period(t, timing.period)),
+        free_at=max(free_at, ceil_to_period(t, timing.period)),
         finished=finished,
     )
 

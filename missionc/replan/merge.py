@@ -9,12 +9,12 @@ kept sorties, then the new ones); `replanned_mission` → the Mission of the rep
 from __future__ import annotations
 
 import dataclasses
-import math
 
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.replan.applied import Applied
 from missionc.replan.reassign import Reassignment
+from missionc.vehicle.clock import ceil_to_period
 
 
 def _with_new_sorties(dp: DronePlan, extra: tuple[Sortie, ...], refill: float) -> DronePlan:
@@ -35,7 +35,7 @@ def merge(mission: Mission, applied: Applied, new: Reassignment, base: Plan) -> 
     """The kept plans with the new sorties appended (indices continued, the previous last
     sortie given its refill), as a Plan over the whole horizon."""
     timing = mission.timing
-    refill = math.ceil(timing.t_refill / timing.period - 1e-9) * timing.period
+    refill = ceil_to_period(timing.t_refill, timing.period)
     plans = [_with_new_sorties(dp, new.of(dp.drone), refill) for dp in applied.kept]
     order = {d.name: i for i, d in enumerate(mission.drones)}
     plans.sort(key=lambda p: order.get(p.drone, len(order)))

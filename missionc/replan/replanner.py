@@ -32,6 +32,7 @@ from missionc.replan.merge import replanned_mission
 from missionc.replan.reassign import Reassignment, reassign, without_stations
 from missionc.replan.repool import repool
 from missionc.trajectory.settings import TrajectorySettings
+from missionc.vehicle.clock import nearest_index
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,10 +98,6 @@ class ReplanResult:
             f"makespan {self.plan.makespan:g} s"
         )
         return "\n".join(lines) + "\n"
-
-
-def _index(t: float, period: float) -> int:
-    return round(t / period)
 
 
 def absorb(
@@ -181,7 +178,7 @@ def _pins(old: Plan, new: Plan, t: float, k0: int, period: float) -> dict[str, i
             break
         if first is None:
             continue
-        pins[p.drone] = max(k0, _index(first, period) - 1) if first >= t else k0
+        pins[p.drone] = max(k0, nearest_index(first, period) - 1) if first >= t else k0
     return pins
 
 
@@ -300,7 +297,7 @@ def _reoptimised(
     from missionc.trajectory.prefix import optimise_with_prefix
 
     period = mission.timing.period
-    k0 = _index(applied.t_pin, period)
+    k0 = nearest_index(applied.t_pin, period)
     pins = _pins(plan, merged, applied.time, k0, period)
     moving = set(pins) | {p.drone for p in merged.drones if p.sorties}
     fallback = {d: k0 for d in sorted(moving)}

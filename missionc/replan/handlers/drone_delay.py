@@ -18,8 +18,9 @@ from missionc.ir.mission import Mission
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, with_homes
-from missionc.replan.fleet_state import ceil_period, fleet_state
+from missionc.replan.fleet_state import fleet_state
 from missionc.replan.handler import Handler
+from missionc.vehicle.clock import ceil_to_period
 
 
 def _shifted(s: Sortie, t: float, dt: float) -> Sortie:
@@ -65,7 +66,7 @@ def apply(
     sink = DiagnosticSink()
     sorties = _sorties(mission, plan, e, sink)
     t, horizon = e.time, mission.timing.horizon
-    dt = ceil_period(e.delay, mission.timing.period)
+    dt = ceil_to_period(e.delay, mission.timing.period)
     states = fleet_state(mission, plan, trajectory, t)
     moved = [_shifted(s, t, dt) for s in sorties]
     keep = [s for s in moved if s.land <= horizon + 1e-9]

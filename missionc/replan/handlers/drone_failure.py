@@ -12,7 +12,6 @@ MC601 (it cannot land within the horizon).
 from __future__ import annotations
 
 import dataclasses
-import math
 
 from missionc.diagnostics import DiagnosticSink
 from missionc.ir.events import DroneFailure, FailureMode
@@ -20,9 +19,10 @@ from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
-from missionc.replan.fleet_state import DroneState, ceil_period, fleet_state, position_at
+from missionc.replan.fleet_state import DroneState, fleet_state, position_at
 from missionc.replan.handler import Handler
 from missionc.replan.landing_site import landing_site
+from missionc.vehicle.clock import ceil_to_period, floor_to_period
 from missionc.vehicle.takeoff_landing import climb_periods, flare_periods, landing_spot
 
 SLACK_PERIODS = 4
@@ -61,15 +61,15 @@ def _landing_time(
     leg there, the vertical landing flare (and a take-off climb in progress) at firmware
     speeds, and `SLACK_PERIODS`."""
     timing, drone = mission.timing, mission.drone(e.drone)
-    t_pin = math.floor(e.time / timing.period + 1e-9) * timing.period
+    t_pin = floor_to_period(e.time, timing.period)
     secs = leg_seconds(mission, e.drone, here, spot)
     stop = max(abs(v) / a for v, a in zip(st.velocity, drone.a_max, strict=True))
     climb = climb_periods(mission, drone)
     climbing = e.time < flying.takeoff + (climb + 1) * timing.period
     vertical = (flare_periods(mission, drone) + (climb if climbing else 0)) * timing.period
-    land = ceil_period(t_pin + secs + 2 * stop + vertical, timing.period)
+    land = ceil_to_period(t_pin + secs + 2 * stop + vertical, timing.period)
     land += SLACK_PERIODS * timing.period
-    return max(land, ceil_period(e.time, timing.period))
+    return max(land, ceil_to_period(e.time, timing.period))
 
 
 def _land_in_flight(
@@ -79,7 +79,7 @@ def _land_in_flight(
     says), and the mission with its landing site for `land_here`."""
     timing = mission.timing
     done = tuple(v for v in flying.visits if v.end <= e.time)
-    t_pin = math.floor(e.time / timing.period + 1e-9) * timing.period
+    t_pin = floor_to_period(e.time, timing.period)
     here = position_at(traj.drone(e.drone), timing.period, timing.sample_period, t_pin)
     after = mission
     if e.mode is FailureMode.LAND_HERE:

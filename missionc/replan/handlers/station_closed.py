@@ -18,7 +18,6 @@ redirected landing falls after the horizon).
 from __future__ import annotations
 
 import dataclasses
-import math
 
 from missionc.diagnostics import DiagnosticSink, did_you_mean
 from missionc.ir.events import StationClosed
@@ -26,8 +25,9 @@ from missionc.ir.mission import Mission, Vec3
 from missionc.ir.plan import DronePlan, Plan, Sortie
 from missionc.ir.trajectory import Trajectory
 from missionc.replan.applied import Applied, candidates, final_sortie, leg_seconds, with_homes
-from missionc.replan.fleet_state import DroneState, ceil_period, fleet_state, position_at
+from missionc.replan.fleet_state import DroneState, fleet_state, position_at
 from missionc.replan.handler import Handler
+from missionc.vehicle.clock import ceil_to_period, floor_to_period
 from missionc.vehicle.takeoff_landing import flare_periods, landing_spot
 
 SLACK_PERIODS = 4
@@ -41,7 +41,7 @@ def _redirect(
     it reaches first after its last install; None when no station is open."""
     timing = mission.timing
     drone = mission.drone(s.drone)
-    t_pin = math.floor(t / timing.period + 1e-9) * timing.period
+    t_pin = floor_to_period(t, timing.period)
     if s.visits and s.visits[-1].end > t:
         start_time = s.visits[-1].end
         origin = mission.target(s.visits[-1].target).box.center
@@ -58,7 +58,7 @@ def _redirect(
             continue
         spot = landing_spot(mission, drone, st.name)
         secs = leg_seconds(mission, s.drone, origin, spot)
-        land = ceil_period(start_time + secs + 2 * stop + flare, timing.period) + (
+        land = ceil_to_period(start_time + secs + 2 * stop + flare, timing.period) + (
             SLACK_PERIODS * timing.period
         )
         if best is None or (land, st.name) < best:
