@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from missionc.review.build_data import BuildData, FloatArray
+from missionc.vehicle.clock import samples_per_period
 
 POINTS_PER_PERIOD = 5
 
@@ -18,7 +19,7 @@ def thin_flights(b: BuildData) -> tuple[FloatArray, dict[str, FloatArray]]:
     """Times [K] and, per drone, positions [K, 3] a fifth of a period apart (the last sample
     kept)."""
     times, pos = b.flights
-    per = max(1, round(b.trajectory.period / b.sample_period))
+    per = samples_per_period(b.trajectory.period, b.sample_period)
     stride = max(1, per // POINTS_PER_PERIOD)
     keep = list(range(0, len(times), stride))
     if keep[-1] != len(times) - 1:
