@@ -5,16 +5,17 @@ Each kind is one module here: the dataclass, its command-line forms (`SYNTAX`), 
 parser and one serialiser (`read` from a `FieldReader`, `write` to a `FieldWriter`) that
 every surface uses: the mission file (`missionc.check`), the command line (`text`), the JSON
 record of replan.json and the manifest (`record`). What an event does to a built plan is its
-handler's (`missionc.replan.handlers`). A new kind is a module here, a line in `KINDS`, a
-handler, its entries in `schemas/mission.schema.json` and `schemas/manifest.schema.json` and
-its page `missionc/explain/events/<kind>.md`.
+handler's (`missionc.replan.handlers`). A new kind is a module here, its import and its
+member of the `Event` union (`KINDS` follows the union), a handler, its entries in
+`schemas/mission.schema.json` and `schemas/manifest.schema.json` and its page
+`missionc/explain/events/<kind>.md`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 from importlib import resources
-from typing import TypeAlias
+from typing import TypeAlias, get_args
 
 from missionc.ir.events.drone_delay import DroneDelay
 from missionc.ir.events.drone_failure import DroneFailure, FailureMode
@@ -24,8 +25,9 @@ from missionc.ir.events.station_closed import StationClosed
 
 Event: TypeAlias = DroneFailure | InstallFailure | StationClosed | DroneDelay
 
-KINDS: tuple[type[Event], ...] = (DroneFailure, InstallFailure, StationClosed, DroneDelay)
-"""Every kind, in the order the command line tries their forms."""
+KINDS: tuple[type[Event], ...] = get_args(Event)
+"""Every kind, in the order of the union, which is the order the command line tries their
+forms."""
 
 
 def kind_name(cls: type[Event]) -> str:
