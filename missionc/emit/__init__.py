@@ -20,7 +20,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from missionc.diagnostics import MissionError
-from missionc.emit.autopilot import build_sorties, check_flown, flown_positions, sample_fleet
+from missionc.emit.autopilot import build_checked, sample_fleet
 from missionc.emit.manifest import SortieExport, sortie_export, write_manifest
 from missionc.emit.mcap_log import write_mcap
 from missionc.emit.qgc_plan import write_plan
@@ -106,11 +106,7 @@ def emit(
     profile = profile_for(mission.export.firmware)
     spec = spec if spec is not None else lower(mission)
     fleet = sample_fleet(mission, trajectory)
-    builds, diags = build_sorties(mission, plan, fleet)
-    if diags:
-        raise MissionError(diags)
-    flown = flown_positions(fleet, builds)
-    diags = check_flown(mission, fleet.times, flown)
+    builds, diags = build_checked(mission, plan, fleet)
     if diags:
         raise MissionError(diags)
     sorties = {(p.drone, s.index): s for p in plan.drones for s in p.sorties}
@@ -121,8 +117,8 @@ def emit(
     out: dict[str, bytes] = {}
     for key, b in sorted(builds.items()):
         plan_file, wpl_file = records[key].files
-        out[plan_file] = write_plan(b.mission, mission.export, profile)
-        out[wpl_file] = write_wpl(b.mission, profile)
+        out[plan_file] = write_plan(b.mission, mission, profile)
+        out[wpl_file] = write_wpl(b.mission)
     for name, s in sorted(fleet.drones.items()):
         out[f"{name}/trajectory.csv"] = write_trajectory_csv(fleet.times, s.pos, s.vel, s.acc)
     out["trajectory.mcap"] = write_mcap(

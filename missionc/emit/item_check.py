@@ -1,6 +1,7 @@
 """The MC502/MC503 validator: generated mission items against a firmware's profile.
 
-Input: generated `MissionItem`s and a `FirmwareProfile` (`missionc.vehicle.firmware`).
+Input: the generated `MissionItem`s of an upload (home first where the firmware takes one)
+and a `FirmwareProfile` (`missionc.vehicle.firmware`).
 Output: the diagnostics of every item the firmware would reject. The validator runs on the
 generated items before anything is written.
 """
@@ -82,7 +83,7 @@ def validate_items(
             abs(item.lat_e7) <= 900_000_000 and abs(item.lon_e7) <= 1_800_000_000
         ):
             out.append(Diagnostic("MC502", f"{label}: coordinate off the globe", item.span))
-    n_rows = len(items) + (1 if profile.home_row else 0)
+    n_rows = len(items)
     if n_rows > profile.max_items:
         out.append(
             Diagnostic(

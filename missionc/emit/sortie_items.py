@@ -2,8 +2,9 @@
 
 Input: the Mission (origin, export options, spans), the `Sortie`, its reduced `SortiePath`
 and the firmware profile. Output: a `SortieMission`: home position, the items in order
-(without ArduPilot's home row, which the writers add) and the path as the vehicle will fly
-it, i.e. through the transmitted (quantised) coordinates.
+(without the home row, which the writers add) and the path as the vehicle will fly
+it, i.e. through the transmitted (quantised) coordinates; the rows of the waypoint file (home
+first, always) and the items of an upload (home first where the firmware takes one).
 
 Item order: [NAV_DELAY until the planned take-off], NAV_TAKEOFF above the pad, then per
 waypoint [DO_CHANGE_SPEED when the leg speed changes] NAV_WAYPOINT (param1 = hold; on
@@ -233,7 +234,8 @@ def _delay_item(seconds: float, what: str, span: Span) -> MissionItem:
 
 
 def home_item(sm: SortieMission) -> MissionItem:
-    """ArduPilot's row 0: the home position (AMSL); the vehicle overwrites it on arming."""
+    """The home position (AMSL, at the pad): row 0 of every `QGC WPL 110` file, and item 0 of
+    an upload to a firmware that takes one (ArduPilot, which overwrites it on arming)."""
     return MissionItem(
         int(Cmd.NAV_WAYPOINT),
         int(Frame.GLOBAL),
@@ -245,6 +247,13 @@ def home_item(sm: SortieMission) -> MissionItem:
     )
 
 
-def file_items(sm: SortieMission, profile: FirmwareProfile) -> tuple[MissionItem, ...]:
-    """The rows of the waypoint file and of the upload: home first on ArduPilot."""
+def upload_items(sm: SortieMission, profile: FirmwareProfile) -> tuple[MissionItem, ...]:
+    """The items an upload sends over the mission protocol: home first where the firmware
+    takes a home item (`FirmwareProfile.home_row`: ArduPilot), none on PX4."""
     return ((home_item(sm),) if profile.home_row else ()) + sm.items
+
+
+def waypoint_rows(sm: SortieMission) -> tuple[MissionItem, ...]:
+    """The rows of the `.waypoints` file: home first for every firmware, as QGroundControl
+    reads a `QGC WPL 110` file (row 0 is the planned home position) and writes one."""
+    return (home_item(sm), *sm.items)

@@ -2,24 +2,31 @@
 
 Input: a drone's dense samples (times [K], positions [K, 3]) and one `Sortie` of the plan.
 Output: a `SortiePath`: the kept waypoints (take-off climb, cruise waypoints, holds at the
-targets, the point above the landing spot, landing), each with its arrival time from the
-plan and a hold time.
+targets, the point above the landing spot, landing), each with the time the autopilot
+reaches it and a hold time.
 
 The autopilot model: it climbs vertically from the pad to the take-off altitude at the
 firmware's take-off speed and waits there for the planned departure; it flies straight legs
-at constant speed between consecutive waypoints, arriving at the planned times, and waits
-`hold` seconds at a waypoint; a leg slower than `MIN_LEG_SPEED` is flown at that speed after
-a wait at its start. The waypoints follow the trajectory to above the landing spot and down
-to `LAND_FLARE` over it; NAV_LAND descends the rest at the firmware's landing speed, so the
-path may land a little later than planned. Waypoints are chosen by a Douglas–Peucker split
-on the space-time curve: a leg is split at the sample farthest (at equal times) from the
-model until every sample from the first leg after the climb to the landing flare is within
-the tolerance.
+at constant speed between consecutive waypoints and waits `hold` seconds at a waypoint; a
+leg slower than `MIN_LEG_SPEED` is flown at that speed after a wait at its start. The
+waypoints follow the trajectory to above the landing spot and down to `LAND_FLARE` over it;
+NAV_LAND descends the rest at the firmware's landing speed, so the path may land a little
+later than planned.
+
+The cruise is cut into segments between timed anchors (the climb top, every target hold, the
+point above the landing spot), where the path is when the plan says. Within a segment the
+waypoints are what a Douglas–Peucker split in space keeps, so that every sample of the
+trajectory lies within its `Room.space` of the straight legs, and the segment is flown at
+one speed that reaches its end on time: a pilot sees a speed change only where the speed
+changes. Where that one-speed schedule would stray from the trajectory at the same time by
+more than `Room.schedule`, the segment is cut there into two (a timed waypoint, and a speed
+change). The room is the emitter's to choose (`missionc.emit.autopilot.path_room`).
 """
 
 from __future__ import annotations
 
 import enum
+import itertools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -85,40 +92,134 @@ class SortiePath:
         return tuple(out)
 
 
-def _leg(t0: float, p0: FloatArray, t1: float, p1: FloatArray, t: FloatArray) -> FloatArray:
-    """Positions [K, 3] at times t in [t0, t1] on one leg (constant speed, slow-leg rule)."""
-    length = float(np.linalg.norm(p1 - p0))
-    dt = t1 - t0
-    if dt <= 0.0:
-        return np.repeat(p1[None, :], t.shape[0], axis=0)
-    start = t0
-    if length / dt < MIN_LEG_SPEED:
-        start = t1 - length / MIN_LEG_SPEED
-    s = np.clip((t - start) / max(t1 - start, 1e-12), 0.0, 1.0)
-    return p0[None, :] + s[:, None] * (p1 - p0)[None, :]
+def _chord_distances(pos: FloatArray, pa: FloatArray, pb: FloatArray) -> FloatArray:
+    """Distance of each point [M, 3] from the segment pa → pb."""
+    d = pb - pa
+    dd = float(d @ d)
+    if dd <= 0.0:
+        out: FloatArray = np.linalg.norm(pos - pa[None, :], axis=1)
+        return out
+    s = np.clip(((pos - pa[None, :]) @ d) / dd, 0.0, 1.0)
+    dist: FloatArray = np.linalg.norm(pos - (pa[None, :] + s[:, None] * d[None, :]), axis=1)
+    return dist
 
 
-def _split(
-    t: FloatArray, pos: FloatArray, a: int, pa: FloatArray, b: int, pb: FloatArray, tol: float
+@dataclass(frozen=True, slots=True)
+class Room:
+    """How far, per sample of the drone's trajectory [K], its autopilot path may stray: in
+    space from the straight legs (`space`), and at equal times from the schedule
+    (`schedule`)."""
+
+    space: FloatArray
+    schedule: FloatArray
+
+    @staticmethod
+    def uniform(n: int, tol: float) -> Room:
+        return Room(np.full(n, tol), np.full(n, tol))
+
+
+def _spatial_split(
+    pos: FloatArray, a: int, pa: FloatArray, b: int, pb: FloatArray, room: FloatArray
 ) -> list[tuple[int, FloatArray]]:
-    """Douglas–Peucker on the space-time curve between samples a and b (kept end points)."""
+    """Douglas–Peucker in space between samples a and b (kept end points pa, pb): the
+    samples kept so that every sample k between lies within `room[k]` of the straight legs
+    (each split at the sample that breaks its room the most)."""
     kept: list[tuple[int, FloatArray]] = []
     stack = [(a, pa, b, pb)]
     while stack:
         i, pi, j, pj = stack.pop()
         if j - i < 2:
             continue
-        model = _leg(float(t[i]), pi, float(t[j]), pj, t[i : j + 1])
-        err = np.linalg.norm(pos[i : j + 1] - model, axis=1)
-        k = int(np.argmax(err[1:-1])) + 1
-        if err[k] <= tol:
+        over = _chord_distances(pos[i + 1 : j], pi, pj) - room[i + 1 : j]
+        k = int(np.argmax(over))
+        if over[k] <= 0.0:
             continue
-        k += i
+        k += i + 1
         kept.append((k, pos[k]))
         stack.append((i, pi, k, pos[k]))
         stack.append((k, pos[k], j, pj))
     kept.sort(key=lambda kp: kp[0])
     return kept
+
+
+@dataclass(frozen=True, slots=True)
+class _Anchor:
+    """A timed end of a segment: sample index, position, and when the path is there (for
+    the segment's start: when it leaves)."""
+
+    index: int
+    position: FloatArray
+    time: float
+
+
+def _uniform_times(
+    start: _Anchor, points: list[FloatArray], end: _Anchor
+) -> tuple[float, list[float]]:
+    """When the path leaves `start`, and its arrival times at `points`, flying start →
+    points → end at one constant speed that arrives at `end` on time (at `MIN_LEG_SPEED`,
+    after a wait at the start, when that speed would be slower)."""
+    chain = [start.position, *points, end.position]
+    lengths = [float(np.linalg.norm(q - p)) for p, q in itertools.pairwise(chain)]
+    total = sum(lengths)
+    span = end.time - start.time
+    if total <= 0.0 or span <= 0.0:
+        return start.time, [start.time] * len(points)
+    speed = max(total / span, MIN_LEG_SPEED)
+    depart = end.time - total / speed
+    t = depart
+    out: list[float] = []
+    for length in lengths[:-1]:
+        t += length / speed
+        out.append(t)
+    return depart, out
+
+
+def _lag(
+    t: FloatArray,
+    pos: FloatArray,
+    start: _Anchor,
+    depart: float,
+    nodes: list[tuple[float, FloatArray]],
+    end: _Anchor,
+    room: FloatArray,
+) -> tuple[float, int]:
+    """By how much, at most, the distance at equal times between the trajectory and the
+    path that leaves `start` at `depart` through `nodes` (time, position) to `end` exceeds
+    `room`, and at which sample."""
+    i, j = start.index, end.index
+    if j - i < 2:
+        return 0.0, i
+    tp = np.asarray([start.time, depart] + [n[0] for n in nodes] + [end.time])
+    pp = np.asarray([start.position, start.position] + [n[1] for n in nodes] + [end.position])
+    keep = np.concatenate((np.diff(tp) > 1e-12, [True]))
+    tp, pp = tp[keep], pp[keep]
+    ts = t[i + 1 : j]
+    model = np.column_stack([np.interp(ts, tp, pp[:, a]) for a in range(3)])
+    err = np.linalg.norm(model - pos[i + 1 : j], axis=1) - room[i + 1 : j]
+    k = int(np.argmax(err))
+    return float(err[k]), i + 1 + k
+
+
+def _segment(
+    t: FloatArray, pos: FloatArray, start: _Anchor, end: _Anchor, room: Room
+) -> list[tuple[float, FloatArray]]:
+    """The cruise waypoints (time, position) from `start` to `end`: the fewest points that
+    keep every sample within its room of the straight legs, flown at one speed, and a timed
+    waypoint (a change of speed) wherever that schedule would stray from where the
+    trajectory is at the same time by more than its room."""
+    kept = _spatial_split(pos, start.index, start.position, end.index, end.position, room.space)
+    points = [p for _k, p in kept]
+    depart, times = _uniform_times(start, points, end)
+    nodes = list(zip(times, points, strict=True))
+    over, k = _lag(t, pos, start, depart, nodes, end, room.schedule)
+    if over <= 0.0 or end.index - start.index < 2:
+        return nodes
+    mid = _Anchor(k, pos[k], float(t[k]))
+    return [
+        *_segment(t, pos, start, mid, room),
+        (mid.time, mid.position),
+        *_segment(t, pos, mid, end, room),
+    ]
 
 
 def _climb_index(pos: FloatArray, i0: int, first: int, tol: float, min_climb: float) -> int:
@@ -175,6 +276,7 @@ def reduce_sortie(
     sample_period: float,
     profile: FirmwareProfile,
     max_speed: float = float("inf"),
+    room: Room | None = None,
 ) -> SortiePath:
     """The kept waypoints of one sortie (see the module docstring for the model).
 
@@ -183,8 +285,12 @@ def reduce_sortie(
     speed during take-off and its landing descent (fast speed, landing speed, height above
     the ground below which it lands at landing speed). The path lands when that descent
     ends, which may differ from the planned landing. `max_speed`: the fastest the drone may
-    fly to catch up after a slow take-off."""
+    fly to catch up after a slow take-off. `tol`: the path tolerance (the take-off climb
+    and the landing approach follow the trajectory within it); `room`: how far the cruise
+    may stray from the trajectory at each sample, in space and in time (`tol` everywhere
+    when absent; see the module docstring)."""
     pos = np.asarray(positions, dtype=np.float64)
+    room = room if room is not None else Room.uniform(pos.shape[0], tol)
     i0 = nearest_index(sortie.takeoff, sample_period)
     i_land = nearest_index(sortie.land, sample_period)
     if not 0 <= i0 < i_land < len(times):
@@ -212,17 +318,17 @@ def reduce_sortie(
     t_top = float(times[i0]) + float(climb[2] - pad[2]) / profile.takeoff_speed
     wait = max(0.0, float(times[c]) - t_top)
     nodes.append(PathNode(t_top, _vec(climb), NodeKind.TAKEOFF, hold=wait))
-    # The first leg starts at the climb top, off the trajectory when the trajectory leaves the
-    # pad sideways; the split then keeps trajectory points until the path has caught up, and
-    # `_finish` drops those the drone cannot reach in time.
-    cur_i, cur_p = c, climb
+    # The cruise runs from anchor to anchor (the climb top when the drone leaves it, each
+    # hold, the point above the landing spot), each segment flown at one speed.
+    cur = _Anchor(c, climb, t_top + wait)
     for hs, he, visit in holds:
         # The autopilot hovers still; the trajectory may drift inside the target box during
         # the hold. Hovering midway between where it starts and ends halves the offset at
         # both ends (a point of the box: the box is convex).
         spot = 0.5 * (pos[hs] + pos[he])
-        for k, p in _split(times, pos, cur_i, cur_p, hs, spot, tol):
-            nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
+        arrive = _Anchor(hs, spot, float(times[hs]))
+        for tk, p in _segment(times, pos, cur, arrive, room):
+            nodes.append(PathNode(tk, _vec(p), NodeKind.WAYPOINT))
         nodes.append(
             PathNode(
                 float(times[hs]),
@@ -232,12 +338,12 @@ def reduce_sortie(
                 target=visit.target,
             )
         )
-        cur_i, cur_p = he, spot
+        cur = _Anchor(he, spot, float(times[he]))
     if j <= after:  # no room for a level approach: land straight from the last point
         nodes.append(PathNode(float(times[i_land]), _vec(land), NodeKind.LAND))
         return _finish(sortie, nodes, max_speed)
-    for k, p in _split(times, pos, cur_i, cur_p, j, preland, tol):
-        nodes.append(PathNode(float(times[k]), _vec(p), NodeKind.WAYPOINT))
+    for tk, p in _segment(times, pos, cur, _Anchor(j, preland, float(times[j])), room):
+        nodes.append(PathNode(tk, _vec(p), NodeKind.WAYPOINT))
     nodes.append(PathNode(float(times[j]), _vec(preland), NodeKind.PRELAND))
     nodes.extend(_descent_nodes(float(times[j]), preland, land, profile.descent))
     return _finish(sortie, nodes, max_speed)
@@ -307,19 +413,52 @@ def cruise_window(path: SortiePath) -> tuple[float, float]:
     return t0, max(t0, t1)
 
 
-def deviation(
-    path: SortiePath, times: FloatArray, positions: FloatArray, window: tuple[float, float]
-) -> tuple[float, float]:
-    """Largest distance between the model and the trajectory over `window` (outside the
-    target holds, where the autopilot hovers at one point of the box while the trajectory
-    may move inside it), and its time."""
+def _window_mask(
+    path: SortiePath, times: FloatArray, window: tuple[float, float]
+) -> NDArray[np.bool_]:
+    """The samples in `window`, outside the target holds (where the autopilot hovers at one
+    point of the box while the trajectory may move inside it)."""
     t0, t1 = window
     mask = (times >= t0 - 1e-9) & (times <= t1 + 1e-9)
     for n in path.nodes:
         if n.kind is NodeKind.HOLD:
             mask &= ~((times > n.time + 1e-9) & (times < n.depart - 1e-9))
+    out: NDArray[np.bool_] = mask
+    return out
+
+
+def deviation(
+    path: SortiePath, times: FloatArray, positions: FloatArray, window: tuple[float, float]
+) -> tuple[float, float]:
+    """Largest distance between the model and the trajectory at equal times over `window`
+    (outside the target holds), and its time."""
+    mask = _window_mask(path, times, window)
     if not mask.any():
-        return 0.0, t0
+        return 0.0, window[0]
     err = np.linalg.norm(path_positions(path, times[mask]) - positions[mask], axis=1)
     k = int(np.argmax(err))
     return float(err[k]), float(times[mask][k])
+
+
+def path_distance(
+    path: SortiePath,
+    times: FloatArray,
+    positions: FloatArray,
+    window: tuple[float, float],
+    room: FloatArray | None = None,
+) -> tuple[float, float, float]:
+    """The distance in space between the trajectory over `window` (outside the target
+    holds) and the path's straight legs, whenever they are flown, where it exceeds `room`
+    (per sample) the most: (distance, its time, by how much it exceeds the room there);
+    without `room`, the largest distance (and 0.0)."""
+    mask = _window_mask(path, times, window)
+    if not mask.any():
+        return 0.0, window[0], -np.inf
+    pts = positions[mask]
+    corners = np.asarray([n.position for n in path.nodes], dtype=np.float64)
+    best = np.full(pts.shape[0], np.inf)
+    for pa, pb in itertools.pairwise(corners):
+        best = np.minimum(best, _chord_distances(pts, pa, pb))
+    over = best - room[mask] if room is not None else best
+    k = int(np.argmax(over))
+    return float(best[k]), float(times[mask][k]), float(over[k]) if room is not None else 0.0

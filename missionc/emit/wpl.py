@@ -1,16 +1,18 @@
 """`QGC WPL 110` waypoint files (Mission Planner's text format).
 
-Input: a `SortieMission` and the firmware profile. Output: the file's bytes: a header line,
+Input: a `SortieMission`. Output: the file's bytes: a header line,
 then one tab-separated row per item, `INDEX CURRENT FRAME COMMAND P1 P2 P3 P4 LAT LON ALT
-AUTOCONTINUE`, LF line endings. ArduPilot's row 0 is home; PX4 files have no home row.
+AUTOCONTINUE`, LF line endings. Row 0 is the home position (the pad) for every firmware:
+QGroundControl's text loader takes row 0 of a 110 file as the planned home and the mission
+from row 1, for ArduPilot and PX4 alike; an upload to PX4 leaves it out
+(`sortie_items.upload_items`).
 """
 
 from __future__ import annotations
 
 from missionc.canonical import fmt_e7, fmt_fixed
 from missionc.emit.items import MissionItem
-from missionc.emit.sortie_items import SortieMission, file_items
-from missionc.vehicle.firmware import FirmwareProfile
+from missionc.emit.sortie_items import SortieMission, waypoint_rows
 
 HEADER = "QGC WPL 110"
 PARAM_DECIMALS = 6
@@ -34,7 +36,7 @@ def _row(index: int, item: MissionItem) -> str:
     return "\t".join(cols)
 
 
-def write_wpl(sm: SortieMission, profile: FirmwareProfile) -> bytes:
+def write_wpl(sm: SortieMission) -> bytes:
     """The `.waypoints` file of one sortie."""
-    rows = [HEADER] + [_row(i, it) for i, it in enumerate(file_items(sm, profile))]
+    rows = [HEADER] + [_row(i, it) for i, it in enumerate(waypoint_rows(sm))]
     return ("\n".join(rows) + "\n").encode("ascii")

@@ -2,7 +2,8 @@
 their take-off and landing.
 
 Input: a `Firmware` choice. Output: its `FirmwareProfile`: QGroundControl firmware type,
-whether row 0 is home, accepted (command, frame) pairs, item limit, and the vertical moves the
+whether an upload's item 0 is home (every `.waypoints` file has a home row either way),
+accepted (command, frame) pairs, item limit, and the vertical moves the
 firmware flies by itself (minimum take-off climb, take-off speed, landing descent), which the
 assignment's leg times, the trajectory's columns and emission's autopilot path all read.
 """
@@ -19,7 +20,9 @@ _POSITION_FRAMES = frozenset({Frame.GLOBAL, Frame.GLOBAL_RELATIVE_ALT})
 
 @dataclass(frozen=True, slots=True)
 class FirmwareProfile:
-    """What one autopilot accepts. `accepted` maps a command to the frames allowed for it."""
+    """What one autopilot accepts. `home_row`: item 0 of a mission upload is the home
+    position (ArduPilot); without it (PX4) an uploader leaves the waypoint file's home row
+    out. `accepted` maps a command to the frames allowed for it."""
 
     firmware: Firmware
     qgc_firmware_type: int

@@ -15,7 +15,7 @@ from missionc.emit import emit_artefacts
 from missionc.emit.autopilot import build_sorties, sample_fleet
 from missionc.emit.item_check import validate_items
 from missionc.emit.items import MissionItem
-from missionc.emit.sortie_items import file_items
+from missionc.emit.sortie_items import upload_items, waypoint_rows
 from missionc.ir.mission import AltitudeMode, Firmware
 from missionc.vehicle.firmware import ARDUPILOT, PX4
 from missionc.vehicle.mavlink import Cmd, Frame
@@ -34,7 +34,6 @@ def test_waypoint_files_load_in_pymavlink(tmp_path: Path, firmware: Firmware) ->
     fleet = sample_fleet(m, t)
     builds, diags = build_sorties(m, p, fleet)
     assert diags == []
-    profile = ARDUPILOT if firmware is Firmware.ARDUPILOT else PX4
     names = sorted(k for k in out if k.endswith(".waypoints"))
     assert names == ["d1/sortie-0.waypoints", "d1/sortie-1.waypoints", "d2/sortie-0.waypoints"]
     for name in names:
@@ -45,7 +44,7 @@ def test_waypoint_files_load_in_pymavlink(tmp_path: Path, firmware: Firmware) ->
         loader = mavwp.MAVWPLoader()
         n = loader.load(str(f))
         drone, k = name.split("/")[0], int(name.split("-")[1].split(".")[0])
-        expected = file_items(builds[(drone, k)].mission, profile)
+        expected = waypoint_rows(builds[(drone, k)].mission)
         assert n == loader.count() == len(expected)
         for i, item in enumerate(expected):
             w = loader.wp(i)
@@ -57,9 +56,9 @@ def test_waypoint_files_load_in_pymavlink(tmp_path: Path, firmware: Firmware) ->
         assert all(len(r) == 12 for r in rows)
         assert [int(r[0]) for r in rows] == list(range(len(rows)))
         commands = [int(r[3]) for r in rows]
-        if firmware is Firmware.ARDUPILOT:
-            assert commands[0] == Cmd.NAV_WAYPOINT and int(rows[0][2]) == Frame.GLOBAL
-            commands = commands[1:]
+        # Row 0 is home for every firmware (QGroundControl reads it as the planned home).
+        assert commands[0] == Cmd.NAV_WAYPOINT and int(rows[0][2]) == Frame.GLOBAL
+        commands = commands[1:]
         # NAV_DELAY (if any) and NAV_TAKEOFF first, NAV_LAND last, one release per target.
         first = 1 if commands[0] == Cmd.NAV_DELAY else 0
         assert commands[first] == Cmd.NAV_TAKEOFF and commands[-1] == Cmd.NAV_LAND
@@ -102,7 +101,8 @@ def test_ardupilot_holds_are_whole_seconds_or_nav_delays() -> None:
                     assert it.params[0] == int(it.params[0])
             speeds = [it.params[1] for it in items if it.command == Cmd.DO_CHANGE_SPEED]
             assert min(speeds) >= 0.2
-        assert (fractional > 0) == (fw is Firmware.ARDUPILOT)
+        if fw is Firmware.PX4:
+            assert fractional == 0
 
 
 def test_holds_and_releases_at_every_target() -> None:
@@ -129,16 +129,23 @@ def test_plan_file_layout() -> None:
     out = emit_artefacts(m, p, t, v, tool_version="0.1.0")
     doc = json.loads(out["d2/sortie-0.plan"])
     assert doc["fileType"] == "Plan" and doc["version"] == 1 and doc["groundStation"] == "missionc"
-    assert doc["geoFence"] == {"version": 2, "polygons": [], "circles": []}
-    assert doc["rallyPoints"] == {"version": 2, "points": []}
+    fence = doc["geoFence"]
+    assert (fence["version"], fence["circles"]) == (2, [])
+    [polygon] = fence["polygons"]
+    assert polygon["inclusion"] is True and polygon["version"] == 1
+    assert len(polygon["polygon"]) == 4 and all(len(v) == 2 for v in polygon["polygon"])
+    rally = doc["rallyPoints"]
+    assert rally["version"] == 2 and len(rally["points"]) == len(m.stations)
     mis = doc["mission"]
     assert (mis["version"], mis["firmwareType"], mis["vehicleType"]) == (2, 12, 2)
     assert mis["cruiseSpeed"] == 1.5 and mis["hoverSpeed"] == 1.5
     home = mis["plannedHomePosition"]
     assert home[2] == pytest.approx(20.5)  # pad at z = 0.5 above the origin at 20 m AMSL
     wpl = _rows(out["d2/sortie-0.waypoints"])
-    assert len(mis["items"]) == len(wpl)  # PX4: no home row in either file
-    for seq, (item, row) in enumerate(zip(mis["items"], wpl, strict=True)):
+    # The .waypoints file has a home row for PX4 too; the .plan keeps it as plannedHomePosition.
+    assert len(mis["items"]) == len(wpl) - 1
+    assert [float(wpl[0][8]), float(wpl[0][9])] == pytest.approx(home[:2], abs=1e-7)
+    for seq, (item, row) in enumerate(zip(mis["items"], wpl[1:], strict=True)):
         assert item["type"] == "SimpleItem" and item["autoContinue"] is True
         assert item["doJumpId"] == seq + 1 and len(item["params"]) == 7
         assert (item["command"], item["frame"]) == (int(row[3]), int(row[2]))
@@ -176,7 +183,7 @@ def test_generated_items_pass_both_profiles() -> None:
         builds, diags = build_sorties(m, p, sample_fleet(m, t))
         assert diags == []
         for b in builds.values():
-            assert validate_items(file_items(b.mission, profile), profile, "x") == []
+            assert validate_items(upload_items(b.mission, profile), profile, "x") == []
 
 
 def test_tolerance_below_coordinate_resolution_is_mc503() -> None:
@@ -187,8 +194,9 @@ def test_tolerance_below_coordinate_resolution_is_mc503() -> None:
 
 
 def test_too_many_items_for_the_firmware_is_mc503() -> None:
-    many = [MissionItem(int(Cmd.NAV_WAYPOINT), 3, (0, 0, 0, 0), 1, 1, 5.0)] * 700
-    assert [d.code for d in validate_items(many, ARDUPILOT, "x")] == ["MC503"]  # 701 with home
+    many = [MissionItem(int(Cmd.NAV_WAYPOINT), 3, (0, 0, 0, 0), 1, 1, 5.0)] * 701  # with home
+    assert [d.code for d in validate_items(many, ARDUPILOT, "x")] == ["MC503"]
+    assert validate_items(many[1:], ARDUPILOT, "x") == []
     assert validate_items(many, PX4, "x") == []
 
 

@@ -133,7 +133,7 @@ def test_fixture_builds_emit_loadable_files(
     out = emit_artefacts(mission, plan, traj, verdict, tool_version="0.1.0")
     builds, diags = build_sorties(mission, plan, sample_fleet(mission, traj))
     assert diags == []
-    home_row = 1 if mission.export.firmware.value == "ardupilot" else 0
+    home_row = 1  # every QGC WPL 110 file starts with the home row
     for drone in work:
         data = out[f"{drone}/sortie-0.waypoints"]
         f = tmp_path / f"{drone}.waypoints"

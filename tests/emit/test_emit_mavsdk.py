@@ -27,6 +27,19 @@ def _rows(path: Path) -> list[list[str]]:
     return [ln.split("\t") for ln in lines[1:] if ln]
 
 
+def _upload_rows(path: Path, fw: Firmware) -> list[list[str]]:
+    """The rows an upload sends: the file's home row (row 0) only where the firmware takes
+    a home item (ArduPilot); renumbered from 0 on PX4."""
+    rows = _rows(path)
+    if fw is Firmware.ARDUPILOT:
+        return rows
+    return [[str(i), "1" if i == 0 else "0", *r[2:]] for i, r in enumerate(rows[1:])]
+
+
+FENCE_VERTEX_INCLUSION = 5001  # MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION
+RALLY_POINT = 5100  # MAV_CMD_NAV_RALLY_POINT
+
+
 def _same(item: Any, row: list[str], seq: int) -> None:
     """An item (imported or received) equals a row of the waypoint file."""
     frame = int(row[2])
@@ -86,14 +99,20 @@ def _sorties(folder: Path) -> list[Path]:
 def test_mavsdk_imports_plan_files(link: tuple[Firmware, Path, Any, Vehicle]) -> None:
     fw, folder, mission_raw, _vehicle = link
     for plan in _sorties(folder):
-        rows = _rows(plan.with_suffix(".waypoints"))
+        rows = _upload_rows(plan.with_suffix(".waypoints"), fw)
         data = mission_raw.import_qgroundcontrol_mission(str(plan))
-        # On ArduPilot MAVSDK puts plannedHomePosition first: the same rows as the WPL file.
+        # On ArduPilot MAVSDK puts plannedHomePosition first: the same rows as the WPL file;
+        # on PX4 it leaves home out, as the upload must.
         assert len(data.mission_items) == len(rows)
         for seq, (item, row) in enumerate(zip(data.mission_items, rows, strict=True)):
             _same(item, row, seq)
-        assert data.geofence_items == [] and data.rally_items == []
-    del fw
+        # The workspace as an inclusion polygon, a rally point per station.
+        fence = data.geofence_items
+        assert [f.command for f in fence] == [FENCE_VERTEX_INCLUSION] * 4
+        assert all(f.param1 == 4 and f.mission_type == 1 for f in fence)
+        rally = data.rally_items
+        assert [r.command for r in rally] == [RALLY_POINT] * 2
+        assert all(r.mission_type == 2 and r.z > 0 for r in rally)
 
 
 def test_mavsdk_imports_waypoint_files(link: tuple[Firmware, Path, Any, Vehicle]) -> None:
@@ -118,7 +137,7 @@ def test_mavsdk_imports_waypoint_files(link: tuple[Firmware, Path, Any, Vehicle]
 def test_mavsdk_uploads_every_sortie(link: tuple[Firmware, Path, Any, Vehicle]) -> None:
     fw, folder, mission_raw, vehicle = link
     for plan in _sorties(folder):
-        rows = _rows(plan.with_suffix(".waypoints"))
+        rows = _upload_rows(plan.with_suffix(".waypoints"), fw)
         items = mission_raw.import_qgroundcontrol_mission(str(plan)).mission_items
         before = len(vehicle.uploads)
         mission_raw.upload_mission(items)

@@ -107,8 +107,9 @@ def test_manifest_validates_and_records_the_build(artefacts: dict[str, bytes]) -
     d1 = doc["plan"]["drones"]["d1"]["sorties"]
     assert [s["targets"] for s in d1] == [["t1", "t2"], ["t5"]]
     assert d1[1]["export"]["mission_start"] == 39.0
-    for s in d1:
-        assert s["export"]["max_deviation"] <= 0.25 + 0.02
+    m = S.build()[0]
+    for s in d1:  # in space: the path tolerance near obstacles, at most half the separation
+        assert s["export"]["max_deviation"] <= max(0.25, m.safety.separation / 2) + 0.02
     for path, digest in doc["artefacts"].items():
         assert hashlib.sha256(artefacts[path]).hexdigest() == digest
     assert set(doc["artefacts"]) == set(artefacts) - {"manifest.json"}
