@@ -1,13 +1,18 @@
 """Loading a mission file: bytes → YAML with positions → schema → resolved Mission IR.
 
-Input: a path (or text and a display name). Output: a `Mission`; or a `MissionError` whose
-diagnostics (MC1xx for syntax and shape, MC2xx for meaning) point at file:line:col.
+Input: a path (or text and a display name). Output: a `Mission` (and with
+`load_mission_files`, the bytes of every file read for it: the mission file and a tower CSV
+it names, which a build folder can keep); or a `MissionError` whose diagnostics (MC1xx for
+syntax and shape, MC2xx for meaning) point at file:line:col, in the mission file or in the
+CSV.
 """
 
 from __future__ import annotations
 
 import hashlib
-from pathlib import Path
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path, PurePath
 
 from missionc.check.resolve import resolve
 from missionc.diagnostics import DiagnosticSink, MissionError
@@ -43,8 +48,37 @@ def read_source(path: str | Path) -> tuple[str, str]:
     return text, hashlib.sha256(raw).hexdigest()
 
 
-def load_mission_text(text: str, file: str, sha256: str | None = None) -> Mission:
-    """Parse, validate and resolve mission text; `file` names it in diagnostics."""
+@dataclass(frozen=True)
+class LoadedMission:
+    """A mission and every file the loader read for it: the mission file and the files it
+    names (a tower CSV), by path relative to the mission file's folder, with their bytes."""
+
+    mission: Mission
+    files: Mapping[str, bytes]
+
+
+class _Inputs:
+    """Reads the files a mission file names, relative to its folder, and keeps their bytes."""
+
+    def __init__(self, mission_file: str) -> None:
+        self.folder = PurePath(mission_file).parent
+        self.read: dict[str, bytes] = {}
+
+    def __call__(self, ref: str) -> tuple[str, bytes]:
+        path = Path(self.folder) / ref
+        data = path.read_bytes()
+        self.read[ref] = data
+        return str(path), data
+
+
+def load_mission_text(
+    text: str,
+    file: str,
+    sha256: str | None = None,
+    read_input: Callable[[str], tuple[str, bytes]] | None = None,
+) -> Mission:
+    """Parse, validate and resolve mission text; `file` names it in diagnostics and
+    `read_input` reads the files it names (relative to its folder; none by default)."""
     if sha256 is None:
         sha256 = hashlib.sha256(text.encode("utf-8")).hexdigest()
     if "\x00" in text:
@@ -65,10 +99,25 @@ def load_mission_text(text: str, file: str, sha256: str | None = None) -> Missio
     problems = validate(data, smap)
     if problems:
         raise MissionError(problems)
-    return resolve(data, smap, sha256, formula_parser.parse_formula, formula_parser.check_formula)
+    return resolve(
+        data,
+        smap,
+        sha256,
+        formula_parser.parse_formula,
+        formula_parser.check_formula,
+        read_input,
+    )
+
+
+def load_mission_files(path: str | Path) -> LoadedMission:
+    """Load and check the mission file at `path`, and keep every file read for it."""
+    text, sha = read_source(path)
+    inputs = _Inputs(str(path))
+    mission = load_mission_text(text, str(path), sha, inputs)
+    files = {Path(path).name: text.encode("utf-8"), **inputs.read}
+    return LoadedMission(mission, files)
 
 
 def load_mission(path: str | Path) -> Mission:
-    """Load and check the mission file at `path`."""
-    text, sha = read_source(path)
-    return load_mission_text(text, str(path), sha)
+    """Load and check the mission file at `path` (and the files it names)."""
+    return load_mission_files(path).mission

@@ -7,12 +7,14 @@ targets inside obstacles or outside the workspace, bad starts, impossible horizo
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import math
 from collections.abc import Callable
 from typing import Any
 
-from missionc.check import powerline
+from missionc.check import geographic, powerline
+from missionc.check.towers_csv import CsvTower, read_towers_csv
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.events import BY_NAME, Event, Pool
 from missionc.ir.events.fields import C
@@ -25,6 +27,7 @@ from missionc.ir.mission import (
     Firmware,
     Formulation,
     Home,
+    InputFile,
     Mission,
     Objective,
     ObjectiveKind,
@@ -45,10 +48,13 @@ from missionc.ir.mission import Export as ExportOptions
 from missionc.ir.span import Span
 from missionc.syntax.units import Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
-from missionc.vehicle.clock import divides
+from missionc.vehicle.clock import divides, wall_start
 from missionc.vehicle.legtime import leg_time
 
 FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
+InputReader = Callable[[str], tuple[str, bytes]]
+"""Reads a file the mission file names (a tower CSV), by its path relative to the mission
+file's folder: (the path diagnostics show it under, its bytes); OSError when it cannot."""
 
 
 class _Ctx:
@@ -60,6 +66,8 @@ class _Ctx:
         self.names: dict[str, Span] = {}
         self.broken: set[str] = set()
         """Stations defined with errors: no follow-up diagnostics about them."""
+        self.origin: Origin | None = None
+        """The origin once known: metre fields holding its latitude and longitude are MC230."""
 
     def declare(self, name: str, path: Path) -> bool:
         """Declare a name once (MC202 for a second definition); False if it is a duplicate."""
@@ -108,8 +116,22 @@ class _Ctx:
         return (vals[0], vals[1], vals[2])
 
     def box(self, d: dict[str, Any], path: Path, what: str) -> Box | None:
+        if geographic.is_geographic(d):
+            return geographic.station_box(self, d, path, self.origin) if self.origin else None
+        if not all(k in d for k in ("min", "max")):
+            missing = next(k for k in ("min", "max") if k not in d)
+            self.sink.error(
+                "MC102",
+                f"missing field `{missing}` in {what}",
+                self.span(path),
+                "give `min` and `max` corners [east, north, up] in metres, or `lat`, `lon`, "
+                "`ground` and `size`",
+            )
+            return None
         lo = self.vec(d["min"], Dim.LENGTH, (*path, "min"))
         hi = self.vec(d["max"], Dim.LENGTH, (*path, "max"))
+        if geographic.degrees_in_metres(self, lo, self.origin, (*path, "min"), f"{what}: `min`"):
+            return None
         bad = [ax for ax, a, b in zip("xyz", lo, hi, strict=True) if a > b]
         if bad:
             self.sink.error(
@@ -128,27 +150,40 @@ def resolve(
     sha256: str,
     parse_formula: FormulaParser | None = None,
     check_formula: Callable[..., list[Any]] | None = None,
+    read_input: InputReader | None = None,
 ) -> Mission:
-    """Build the Mission IR from schema-valid data; raise MissionError with MC2xx findings."""
+    """Build the Mission IR from schema-valid data; raise MissionError with MC2xx findings.
+    `read_input` reads the files the mission names (a tower CSV, MC231 when it cannot)."""
     sink = DiagnosticSink()
     c = _Ctx(smap, sink)
-    o = data["origin"]
-    origin = Origin(float(o["lat"]), float(o["lon"]), c.q(o["alt"], Dim.LENGTH, ("origin", "alt")))
-    ws = c.box(data["workspace"], ("workspace",), "the workspace") or Box((0, 0, 0), (0, 0, 0))
+    csv_towers, inputs = _tower_csv(c, data.get("powerline"), read_input)
+    first = geographic.first_tower(c, data.get("powerline"), csv_towers)
+    origin = geographic.default_origin(c, data, first) or Origin(0.0, 0.0, 0.0)
+    c.origin = origin if not sink.has_errors else None
+    auto = "min" not in data["workspace"]
+    ws = Box((-math.inf,) * 3, (math.inf,) * 3) if auto else _workspace_box(c, data)
     obstacles, stations, homes, targets = _regions(c, data, ws)
     declare = c.declare
 
     line = None
     if "powerline" in data:
-        line = _powerline(c, data["powerline"], declare)
+        line = _powerline(c, data["powerline"], declare, csv_towers)
         if line is not None:
             targets.extend(line.targets)
             obstacles.extend(line.obstacles)
+    if auto:
+        ws = geographic.auto_workspace(
+            c,
+            data["workspace"],
+            [(t.base, t.footprint) for t in (line.powerline.towers if line else ())],
+            [s.box for s in stations] + [h.box for h in homes],
+        )
 
     timing = _timing(c, data["timing"])
     safety = _safety(c, data["safety"])
     drones = _drones(c, data["drones"], stations, homes, timing, safety)
-    _check_targets(c, targets, obstacles, ws)
+    if not ("powerline" in data and line is None and sink.has_errors):  # why no target: said
+        _check_targets(c, targets, obstacles, ws)
 
     mission_name = str(data["mission"])
     objective = _objective(c, data.get("objective") or {})
@@ -192,7 +227,58 @@ def resolve(
         powerline=line.powerline if line else None,
         description=str(data.get("description", "")),
         span=c.span(("mission",)),
+        inputs=inputs,
     )
+
+
+def _workspace_box(c: _Ctx, data: dict[str, Any]) -> Box:
+    return c.box(data["workspace"], ("workspace",), "the workspace") or Box((0, 0, 0), (0, 0, 0))
+
+
+def _tower_csv(
+    c: _Ctx, d: dict[str, Any] | None, read_input: InputReader | None
+) -> tuple[tuple[CsvTower, ...], tuple[InputFile, ...]]:
+    """The towers of `powerline.towers_csv` and the file read (MC231 when it cannot be;
+    MC102 when `towers` is given too, or neither)."""
+    if not d:
+        return (), ()
+    path: Path = ("powerline", "towers_csv")
+    if "towers_csv" not in d:
+        if "towers" not in d:
+            c.sink.error(
+                "MC102",
+                "missing field `towers` in powerline",
+                c.smap.span(("powerline",), key=True),
+                "list the towers, or name a CSV of them with `towers_csv:`",
+            )
+        return (), ()
+    if "towers" in d:
+        c.sink.error(
+            "MC102",
+            "powerline has both `towers` and `towers_csv`",
+            c.smap.span(path, key=True),
+            "give the towers in the mission file or in the CSV, not both",
+        )
+        return (), ()
+    ref = str(d["towers_csv"])
+    try:
+        if read_input is None:
+            raise OSError("no file can be read here")
+        display, raw = read_input(ref)
+    except OSError as exc:
+        c.sink.error(
+            "MC231",
+            f"cannot read the tower CSV `{ref}`: {exc.strerror or exc}",
+            c.span(path),
+            "the path is relative to the mission file's folder",
+        )
+        return (), ()
+    try:
+        towers = read_towers_csv(raw, display)
+    except MissionError as exc:
+        c.sink.extend(exc.diagnostics)
+        return (), ()
+    return towers, (InputFile(ref, hashlib.sha256(raw).hexdigest()),)
 
 
 def _region_boxes(
@@ -356,31 +442,92 @@ def _requirements(
     return out
 
 
-def _towers(c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]) -> list[Tower] | None:
-    """The power line's towers (MC217 for a bad one); None when two consecutive towers
-    stand at the same place."""
-    base: Path = ("powerline",)
-    towers: list[Tower] = []
-    for i, t in enumerate(d["towers"]):
-        p: Path = (*base, "towers", i)
-        pos = [c.q(v, Dim.LENGTH, (*p, "position", k)) for k, v in enumerate(t["position"])]
-        fp = t.get("footprint", [2.0, 2.0])
-        foot = (
-            c.q(fp[0], Dim.LENGTH, (*p, "footprint", 0)),
-            c.q(fp[1], Dim.LENGTH, (*p, "footprint", 1)),
+def _tower(
+    c: _Ctx, t: dict[str, Any], p: Path, declare: Callable[[str, Path], bool]
+) -> Tower | None:
+    """A tower of the mission file: by `position` (metres from the origin) or by `lat`,
+    `lon` and `ground` (MC217 for a bad height or footprint, MC230 for degrees in metres)."""
+    fp = t.get("footprint", [2.0, 2.0])
+    foot = (
+        c.q(fp[0], Dim.LENGTH, (*p, "footprint", 0)),
+        c.q(fp[1], Dim.LENGTH, (*p, "footprint", 1)),
+    )
+    height = c.q(t["height"], Dim.LENGTH, (*p, "height"))
+    if height <= 0 or min(foot) < 0:
+        c.sink.error(
+            "MC217",
+            f"tower `{t['name']}` needs a positive height and footprint",
+            c.span(p),
+            hint="heights and footprints are metres, greater than 0",
         )
-        height = c.q(t["height"], Dim.LENGTH, (*p, "height"))
-        if height <= 0 or min(foot) < 0:
-            c.sink.error(
-                "MC217",
-                f"tower `{t['name']}` needs a positive height and footprint",
-                c.span(p),
-                hint="heights and footprints are metres, greater than 0",
-            )
-            continue
-        if declare(t["name"], p):
-            z0 = pos[2] if len(pos) == 3 else 0.0
-            towers.append(Tower(t["name"], (pos[0], pos[1], z0), height, foot, c.span(p)))
+        return None
+    if geographic.is_geographic(t):
+        base = geographic.tower_base(c, t, p, c.origin) if c.origin else None
+    elif "position" not in t:
+        c.sink.error(
+            "MC102",
+            f"missing field `position` in tower `{t['name']}`",
+            c.span(p),
+            "give `position: [east, north]` in metres, or `lat`, `lon` and `ground`",
+        )
+        base = None
+    else:
+        pos = [c.q(v, Dim.LENGTH, (*p, "position", k)) for k, v in enumerate(t["position"])]
+        what = f"the position of tower `{t['name']}`"
+        if geographic.degrees_in_metres(c, pos, c.origin, (*p, "position"), what):
+            return None
+        base = (pos[0], pos[1], pos[2] if len(pos) == 3 else 0.0)
+    if base is None or not declare(t["name"], p):
+        return None
+    return Tower(t["name"], base, height, foot, c.span(p))
+
+
+def _csv_tower(c: _Ctx, t: CsvTower, declare: Callable[[str, Path], bool]) -> Tower | None:
+    """A tower of the tower CSV (MC217 for a bad height or footprint; names share the
+    mission's namespace, MC202 pointing into the CSV)."""
+    foot = t.footprint or (2.0, 2.0)
+    if t.height <= 0 or min(foot) < 0:
+        c.sink.error(
+            "MC217",
+            f"tower `{t.name}` needs a positive height and footprint",
+            t.cells["height"],
+            hint="heights and footprints are metres, greater than 0",
+        )
+        return None
+    base = geographic.csv_tower_base(c, t, c.origin) if c.origin else None
+    if base is None:
+        return None
+    if t.name in c.names:
+        c.sink.error(
+            "MC202",
+            f"duplicate name `{t.name}`",
+            t.cells["name"],
+            hint=f"`{t.name}` is already defined at line {c.names[t.name].line}",
+        )
+        return None
+    c.names[t.name] = t.cells["name"]
+    return Tower(t.name, base, t.height, foot, t.span)
+
+
+def _towers(
+    c: _Ctx,
+    d: dict[str, Any],
+    declare: Callable[[str, Path], bool],
+    csv_towers: tuple[CsvTower, ...],
+) -> list[Tower] | None:
+    """The power line's towers, from the mission file or its tower CSV (MC217 for a bad
+    one); None when two consecutive towers stand at the same place, or the positions are
+    pasted degrees (MC230)."""
+    base: Path = ("powerline",)
+    if csv_towers:
+        found = [_csv_tower(c, t, declare) for t in csv_towers]
+    else:
+        found = [
+            _tower(c, t, (*base, "towers", i), declare) for i, t in enumerate(d.get("towers") or [])
+        ]
+    if any(x.code == "MC230" for x in c.sink.items):
+        return None
+    towers = [t for t in found if t is not None]
     for a, b in itertools.pairwise(towers):
         if math.hypot(b.base[0] - a.base[0], b.base[1] - a.base[1]) < 1e-6:
             c.sink.error(
@@ -422,11 +569,14 @@ def _wires(c: _Ctx, d: dict[str, Any]) -> list[powerline.WireSpec]:
 
 
 def _powerline(
-    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]
+    c: _Ctx,
+    d: dict[str, Any],
+    declare: Callable[[str, Path], bool],
+    csv_towers: tuple[CsvTower, ...] = (),
 ) -> powerline.GeneratedLine | None:
     """The targets and obstacles of a `powerline` section (MC217, MC218), or None."""
     base: Path = ("powerline",)
-    towers = _towers(c, d, declare)
+    towers = _towers(c, d, declare, csv_towers)
     if towers is None:
         return None
     wires = _wires(c, d)
@@ -528,7 +678,23 @@ def _timing(c: _Ctx, d: dict[str, Any]) -> Timing:
             c.span((*p, "horizon")),
             hint="raise `timing.period`",
         )
-    return Timing(horizon, t_ins, t_rs, period, sample)
+    return Timing(horizon, t_ins, t_rs, period, sample, _start(c, d.get("start")))
+
+
+def _start(c: _Ctx, value: Any) -> str | None:
+    """`timing.start` as ISO 8601 with its UTC offset; MC102 for a date that does not exist."""
+    if value is None:
+        return None
+    try:
+        return wall_start(str(value)).isoformat()
+    except ValueError as exc:
+        c.sink.error(
+            "MC102",
+            f"`timing.start` {value!r} is not a date and time: {exc}",
+            c.span(("timing", "start")),
+            hint="e.g. `start: 2026-05-04T07:30:00+02:00` (local time and its UTC offset)",
+        )
+        return None
 
 
 def _drone_places(
@@ -624,7 +790,10 @@ def _drone(
     st = next(s for s in stations if s.name == start)
     pad = st.box.center
     if "pad" in d:
-        pad = c.vec(d["pad"], Dim.LENGTH, (*p, "pad"))
+        if isinstance(d["pad"], dict):
+            pad = geographic.pad_position(d["pad"], c.origin or Origin(0, 0, 0), st.box)
+        else:
+            pad = c.vec(d["pad"], Dim.LENGTH, (*p, "pad"))
         if not st.box.contains(pad):
             c.sink.error(
                 "MC210",

@@ -237,7 +237,12 @@ def manifest_document(
     doc: Json = {
         "schema_version": MANIFEST_SCHEMA_VERSION,
         "tool": {"name": "missionc", "version": tool_version},
-        "mission": {"name": mission.name, "source_sha256": mission.source_sha256},
+        "mission": {
+            "name": mission.name,
+            "source_sha256": mission.source_sha256,
+            "inputs": [{"path": i.path, "sha256": i.sha256} for i in mission.inputs],
+            "start": mission.timing.start,
+        },
         "plan": plan_section(plan, exports),
         "verification": verification_section(verdict),
         "solver": solver_section(plan, trajectory),

@@ -137,13 +137,15 @@ class Drone:
 
 @dataclass(frozen=True, slots=True)
 class Timing:
-    """horizon T_N, install dwell T_ins, refill dwell T_rs, primitive period T, sample T_s."""
+    """horizon T_N, install dwell T_ins, refill dwell T_rs, primitive period T, sample T_s;
+    `start`: the wall-clock time of t = 0 (ISO 8601 with its UTC offset), or None."""
 
     horizon: float
     t_install: float
     t_refill: float
     period: float = 1.0
     sample_period: float = 0.05
+    start: str | None = None
 
     def __post_init__(self) -> None:
         if min(self.horizon, self.period, self.sample_period) <= 0:
@@ -260,6 +262,15 @@ class PowerLine:
 
 
 @dataclass(frozen=True, slots=True)
+class InputFile:
+    """A file the mission file names and the loader read (a tower CSV): its path as the
+    mission file writes it (relative to the mission file's folder) and its bytes' SHA-256."""
+
+    path: str
+    sha256: str
+
+
+@dataclass(frozen=True, slots=True)
 class Mission:
     """The whole checked mission. Name-keyed lookups via the helper methods."""
 
@@ -284,6 +295,8 @@ class Mission:
     powerline: PowerLine | None = None
     description: str = ""
     span: Span = NO_SPAN
+    inputs: tuple[InputFile, ...] = ()
+    """The other files the mission was read from (a tower CSV), in the order read."""
 
     def station(self, name: str) -> Station:
         return next(s for s in self.stations if s.name == name)

@@ -131,6 +131,14 @@ def _source_mission(results: dict[str, Any], manifest: dict[str, Any]) -> Missio
             f"the mission file `{source}` changed since the build",
             "build again before replanning",
         )
+    inputs = manifest.get("mission", {}).get("inputs")
+    if inputs is not None and inputs != [
+        {"path": i.path, "sha256": i.sha256} for i in mission.inputs
+    ]:
+        raise _fail(
+            f"a file the mission file `{source}` names (a tower CSV) changed since the build",
+            "build again before replanning",
+        )
     return mission
 
 

@@ -50,7 +50,14 @@ def _span(file: str, node: yaml.Node) -> Span:
 _SCALAR_LOADER = yaml.SafeLoader("")
 
 
+_TIMESTAMP = "tag:yaml.org,2002:timestamp"
+
+
 def _scalar(node: yaml.ScalarNode) -> Any:
+    """A scalar's value; a YAML timestamp stays its text (`timing.start` is checked and read
+    by the checker, with its UTC offset)."""
+    if node.tag == _TIMESTAMP:
+        return node.value
     return _SCALAR_LOADER.construct_object(node, deep=True)
 
 

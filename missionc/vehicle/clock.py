@@ -6,10 +6,12 @@ rounding of a time to periods or samples is written here once, with its toleranc
 times are exact multiples of T (`periods_in` refuses any other), durations round up to whole
 periods (`periods`) and elapsed times down (`periods_down`), STL intervals cover the samples
 inside them (`sample_span`), and a dense time is its nearest sample (`nearest_index`).
+With `timing.start`, a mission time is also a wall-clock time (`wall_time`, `epoch_ns`).
 """
 
 from __future__ import annotations
 
+import datetime
 import math
 
 import numpy as np
@@ -72,3 +74,30 @@ def sample_span(lo: float, hi: float, sample_period: float) -> tuple[int, int]:
         math.ceil(lo / sample_period - ROUND_TOLERANCE),
         math.floor(hi / sample_period + ROUND_TOLERANCE),
     )
+
+
+def wall_start(text: str) -> datetime.datetime:
+    """`timing.start` read: an ISO 8601 date and time with its UTC offset (ValueError for
+    one without an offset, or a date that does not exist)."""
+    start = datetime.datetime.fromisoformat(text)
+    if start.utcoffset() is None:
+        raise ValueError("it has no UTC offset")
+    return start
+
+
+def wall_time(timing: Timing, t: float) -> datetime.datetime | None:
+    """The wall-clock time (in the offset of `timing.start`) of mission time t, or None
+    when the mission has no start time."""
+    if timing.start is None:
+        return None
+    return wall_start(timing.start) + datetime.timedelta(seconds=t)
+
+
+def epoch_ns(timing: Timing) -> int:
+    """Nanoseconds since the Unix epoch of t = 0: `timing.start`, or 0 without one (log
+    times are then the mission clock's)."""
+    if timing.start is None:
+        return 0
+    start = wall_start(timing.start)
+    whole = int(start.timestamp())
+    return whole * 1_000_000_000 + start.microsecond * 1000

@@ -14,8 +14,8 @@ from missionc.emit.autopilot import (
     build_sorties,
     check_flown,
     flown_positions,
-    sample_fleet,
     room_cap,
+    sample_fleet,
 )
 from missionc.emit.waypoints import NodeKind, cruise_window, path_positions
 from missionc.vehicle.mavlink import Cmd
@@ -26,10 +26,7 @@ def _polyline_distance(points: np.ndarray, corners: np.ndarray) -> np.ndarray:
     """Distance of each point from a polyline (an independent brute force)."""
     s = np.linspace(0.0, 1.0, 2001)
     dense = np.concatenate(
-        [
-            a[None, :] + s[:, None] * (b - a)[None, :]
-            for a, b in itertools.pairwise(corners)
-        ]
+        [a[None, :] + s[:, None] * (b - a)[None, :] for a, b in itertools.pairwise(corners)]
     )
     return np.array([np.min(np.linalg.norm(dense - p, axis=1)) for p in points])
 

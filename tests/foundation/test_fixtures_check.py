@@ -35,9 +35,10 @@ def test_there_is_a_broken_fixture_per_code() -> None:
 @pytest.mark.parametrize("path", INVALID, ids=lambda p: p.stem)
 def test_invalid_fixture_reports_expected_location(path: Path) -> None:
     header = path.read_bytes().split(b"\n", 1)[0].decode()
-    m = re.fullmatch(r"# expect: (MC\d{3}) (\d+):(\d+)", header)
+    m = re.fullmatch(r"# expect: (MC\d{3}) (?:(\S+):)?(\d+):(\d+)", header)
     assert m, f"{path.name} lacks an `# expect:` header"
-    code, line, col = m.group(1), int(m.group(2)), int(m.group(3))
+    code, line, col = m.group(1), int(m.group(3)), int(m.group(4))
+    file = m.group(2) or path.name  # a tower CSV's diagnostics point into the CSV
     assert path.stem == code
     with pytest.raises(MissionError) as info:
         load_mission(path)
@@ -47,6 +48,7 @@ def test_invalid_fixture_reports_expected_location(path: Path) -> None:
     ]
     assert found == [(code, line, col)]
     assert all(d.hint for d in info.value.diagnostics), "every diagnostic carries a hint"
+    assert all(Path(d.span.file).name == file for d in info.value.diagnostics if d.span)
 
 
 def test_schema_describes_every_field() -> None:
