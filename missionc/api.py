@@ -49,6 +49,24 @@ def check(path: str | Path) -> CheckResult:
     return CheckResult(mission, summarise(mission), ())
 
 
+def check_json(r: CheckResult) -> dict[str, object]:
+    """A checked mission in a few numbers (`missionc check --format json`)."""
+    m = r.mission
+    return {
+        "mission": m.name,
+        "file": m.source_file,
+        "source_sha256": m.source_sha256,
+        "inputs": [{"path": i.path, "sha256": i.sha256} for i in m.inputs],
+        "drones": [d.name for d in m.drones],
+        "targets": len(m.targets),
+        "stations": [s.name for s in m.stations],
+        "obstacles": len(m.obstacles),
+        "origin": {"lat": m.origin.lat, "lon": m.origin.lon, "alt": m.origin.alt},
+        "start": m.timing.start,
+        "summary": r.summary,
+    }
+
+
 def parse_emit_ir(value: str, allowed: Sequence[str]) -> tuple[str, ...]:
     kinds = tuple(k.strip() for k in value.split(",") if k.strip())
     for k in kinds:
@@ -81,6 +99,25 @@ def spec_text(spec: Spec) -> str:
         + ("\n" if not text.endswith("\n") else "")
         + canonical_json(spec_to_json(spec), indent=2).decode("utf-8")
     )
+
+
+def result_json(r: BuildResult) -> dict[str, object]:
+    """A build's outcome as JSON-ready data (`missionc build --format json`)."""
+    v = r.verdict
+    return {
+        "mission": r.mission,
+        "folder": str(r.folder),
+        "verified": bool(v is not None and v.satisfied),
+        "robustness": v.robustness if v is not None and math.isfinite(v.robustness) else None,
+        "epsilon": v.epsilon if v is not None else None,
+        "timings_s": {k: round(t, 3) for k, t in r.timings.items()},
+        "stale": list(r.stale),
+        "replans": list(r.replans),
+        "warnings": [
+            {"code": d.code, "message": d.message, "span": str(d.span) if d.span else None}
+            for d in r.warnings
+        ],
+    }
 
 
 @dataclass(frozen=True)
@@ -143,6 +180,8 @@ def _event_replans(
             "code": None,
         }
     ctx.timings["replan"] = time.perf_counter() - start
+    ok = sum(1 for v in section.values() if isinstance(v, dict) and v.get("satisfied"))
+    ctx.done("replan", ctx.timings["replan"], f"{len(section)} event(s), {ok} verified")
     return files, lines, warnings, section
 
 
@@ -173,6 +212,7 @@ def _review_views(files: dict[str, bytes], ctx: BuildContext) -> dict[str, bytes
 
     views = build_views(files)
     ctx.timings["review"] = time.perf_counter() - start
+    ctx.done("review", ctx.timings["review"], f"{len(views)} files")
     return views
 
 
@@ -221,6 +261,7 @@ def _contingencies(
         tool_version=__version__,
     )
     ctx.timings["contingencies"] = time.perf_counter() - start
+    ctx.done("contingencies", ctx.timings["contingencies"], f"{len(files)} files")
     return table.text(), files, table.to_json()
 
 
@@ -249,6 +290,7 @@ def build(
     emit: Sequence[str] = (),
     check_only: bool = False,
     progress: Callable[[str], None] | None = None,
+    done: Callable[[str, float, str], None] | None = None,
     events: bool = True,
     contingencies: ContingencyMode | bool | None = None,
     jobs: int = 1,
@@ -258,8 +300,11 @@ def build(
     `contingencies` (a depth; True is the full replan), the table of drone losses the fleet
     can absorb, with each verified replan under `contingencies/`; its rows run in `jobs`
     processes. The manifest is written last, once, with the replans' and contingencies'
-    sections and the sha256 of their files."""
+    sections and the sha256 of their files. `progress` hears each stage start, `done` each
+    stage end (its name, wall time and what it made)."""
     ctx = BuildContext(options or BuildOptions(), progress or (lambda _m: None))
+    if done is not None:
+        ctx.done = done
     state = run(path, ctx)
     assert state.mission is not None
     files = dict(state.emission.files) if state.emission is not None else {}

@@ -6,6 +6,7 @@ internal error. A user error never prints a traceback.
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import traceback
@@ -37,7 +38,8 @@ FORMAT = click.option(
     type=click.Choice(["human", "json", "github"]),
     default="human",
     show_default=True,
-    help="How diagnostics are printed.",
+    help="How diagnostics and results are printed (json: results on stdout, diagnostics on "
+    "stderr).",
 )
 
 
@@ -129,7 +131,9 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
                 errors.extend(exc.diagnostics)
                 continue
             _print_diagnostics(result.warnings, fmt)
-            if not wanted:
+            if not wanted and fmt == "json":
+                click.echo(json.dumps(api.check_json(result), indent=2, sort_keys=True))
+            elif not wanted:
                 click.echo(result.summary)
             for kind in wanted:
                 sys.stdout.write(api.emit_ir(result.mission, kind))
@@ -140,11 +144,17 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
     _run(fmt, body)
 
 
-def _progress_printer(name: str) -> Callable[[str], None]:
-    """Stage progress on a terminal; silent in CI and when stderr is not a terminal."""
+def _progress_printer(name: str) -> tuple[Callable[[str], None], Callable[[str, float, str], None]]:
+    """Stage progress on stderr: on a terminal, each stage as it starts; always, one line per
+    stage when it ends, with its wall time and what it made (`assign 2.0 s, 7 sorties,
+    optimal`), so a CI log shows where a build is and what each stage cost."""
+
+    def done(stage: str, seconds: float, what: str) -> None:
+        click.echo(f"  {name}: {stage} {seconds:.1f} s" + (f", {what}" if what else ""), err=True)
+
     if os.environ.get("CI") or not sys.stderr.isatty():
-        return lambda _stage: None
-    return lambda stage: click.echo(f"  {name}: {stage}...", err=True)
+        return (lambda _stage: None), done
+    return (lambda stage: click.echo(f"  {name}: {stage}...", err=True)), done
 
 
 def _build_one(
@@ -153,7 +163,7 @@ def _build_one(
     from missionc.replan.contingency import ContingencyMode
 
     path, out, options, emit, check_only, show, contingencies, jobs = args
-    progress = _progress_printer(Path(path).stem) if show else None
+    progress, done = _progress_printer(Path(path).stem) if show else (None, None)
     return api.build(
         path,
         out,
@@ -161,6 +171,7 @@ def _build_one(
         emit=emit,
         check_only=check_only,
         progress=progress,
+        done=done,
         contingencies=ContingencyMode(contingencies) if contingencies else None,
         jobs=jobs,
     )
@@ -242,7 +253,7 @@ def build(
         # one mission: its contingency replans use the jobs; several: the missions do
         inner = jobs if len(files) == 1 else 1
         jobs_args = [
-            (f, out, options, emit, check_only, jobs == 1, depth if contingencies else None, inner)
+            (f, out, options, emit, check_only, True, depth if contingencies else None, inner)
             for f in files
         ]
         results: list[api.BuildResult] = []
@@ -266,6 +277,13 @@ def build(
                     except MissionError as exc:
                         errors.extend(exc.diagnostics)
         results.extend(outcomes)
+        if fmt == "json":
+            stale = any(r.stale for r in results)
+            click.echo(json.dumps([api.result_json(r) for r in results], indent=2, sort_keys=True))
+            _print_diagnostics([w for r in results for w in r.warnings], fmt)
+            if errors:
+                raise MissionError(errors)
+            return 1 if stale and check_only else 0
         stale = False
         for r in results:
             v = r.verdict
@@ -331,7 +349,12 @@ def replan(build_dir: str, events: tuple[str, ...], fmt: str) -> None:
     """Replan the build in BUILD_DIR (e.g. build/paper_mockup) after each EVENT."""
 
     def body() -> int:
-        for folder, summary in api.replan(build_dir, events):
+        done = api.replan(build_dir, events)
+        if fmt == "json":
+            rows = [{"folder": str(folder), "summary": summary} for folder, summary in done]
+            click.echo(json.dumps(rows, indent=2, sort_keys=True))
+            return 0
+        for folder, summary in done:
             click.echo(f"{summary}\n  artefacts in {folder}/")
         return 0
 

@@ -46,11 +46,14 @@ class BuildOptions:
 
 @dataclass
 class BuildContext:
-    """Options, the progress callback and the wall time of each stage (build_results.json)."""
+    """Options, the progress callbacks (`progress` when a stage starts; `done` when it ends,
+    with its wall time and what it made, e.g. `7 sorties, optimal`) and the wall time of
+    each stage (build_results.json)."""
 
     options: BuildOptions = BuildOptions()
     progress: Callable[[str], None] = lambda _msg: None
     timings: dict[str, float] = field(default_factory=dict)
+    done: Callable[[str, float, str], None] = lambda _stage, _seconds, _what: None
 
 
 @dataclass(frozen=True)
@@ -143,6 +146,27 @@ STAGES: tuple[tuple[str, StageFn], ...] = (
 STAGE_NAMES = tuple(name for name, _ in STAGES)
 
 
+def stage_summary(name: str, s: BuildState) -> str:
+    """What a stage made, in a few words (`7 sorties, optimal`)."""
+    if name == "load" and s.mission is not None:
+        return f"{len(s.mission.targets)} targets, {len(s.mission.drones)} drones"
+    if name == "lower" and s.spec is not None:
+        return f"{len(s.spec.clauses)} clauses"
+    if name == "assign" and s.plan is not None:
+        n = sum(len(dp.sorties) for dp in s.plan.drones)
+        gap = f", gap {s.plan.gap:.2%}" if s.plan.gap and s.plan.gap > 0 else ""
+        return f"{n} sorties, {s.plan.status.value}{gap}"
+    if name == "optimise" and s.trajectory is not None:
+        ok = sum(1 for r in s.trajectory.reports if r.success)
+        return f"{len(s.trajectory.reports)} solves ({ok} converged)"
+    if name == "verify" and s.verdict is not None:
+        v = s.verdict
+        return f"verified, robustness {v.robustness:.3f} m" if v.satisfied else "NOT verified"
+    if name == "emit" and s.emission is not None:
+        return f"{len(s.emission.files) + 1} files"
+    return ""
+
+
 def run(source: str | Path, ctx: BuildContext) -> BuildState:
     """Run the stages in order (up to `ctx.options.stop_after`); MissionError stops the run."""
     state = BuildState(Path(source))
@@ -151,6 +175,7 @@ def run(source: str | Path, ctx: BuildContext) -> BuildState:
         start = time.perf_counter()
         state = fn(state, ctx)
         ctx.timings[name] = time.perf_counter() - start
+        ctx.done(name, ctx.timings[name], stage_summary(name, state))
         if ctx.options.stop_after == name:
             break
     return state

@@ -2,6 +2,8 @@
 
 `emit` returns an `Emission`: per drone and sortie a QGroundControl `.plan` and a
 `QGC WPL 110` `.waypoints` file, per drone `trajectory.csv`, the fleet's `trajectory.mcap`,
+the map of the build (`map.geojson`, `map.kml`), the crew's run sheet (`runsheet.md`,
+`runsheet.csv`),
 the exact plan and trajectory for replanning (`state/plan.json`, `state/trajectory.json`,
 see `missionc.statefiles.write`), and the typed record of what the export made of each sortie
 (`SortieExport`) that `manifest.json` (which records the sha256 of all the others) and a
@@ -21,9 +23,13 @@ from dataclasses import dataclass
 
 from missionc.diagnostics import MissionError
 from missionc.emit.autopilot import build_checked, sample_fleet
+from missionc.emit.geojson import write_geojson
+from missionc.emit.kml import write_kml
 from missionc.emit.manifest import SortieExport, sortie_export, write_manifest
+from missionc.emit.map_features import map_features
 from missionc.emit.mcap_log import write_mcap
 from missionc.emit.qgc_plan import write_plan
+from missionc.emit.runsheet import write_runsheet_csv, write_runsheet_md
 from missionc.emit.trajectory_csv import write_trajectory_csv
 from missionc.emit.wpl import write_wpl
 from missionc.ir.mission import Mission
@@ -119,6 +125,11 @@ def emit(
         plan_file, wpl_file = records[key].files
         out[plan_file] = write_plan(b.mission, mission, profile)
         out[wpl_file] = write_wpl(b.mission)
+    features = map_features(mission, plan, builds)
+    out["map.geojson"] = write_geojson(features, mission.name)
+    out["map.kml"] = write_kml(features, mission.name)
+    out["runsheet.md"] = write_runsheet_md(mission, plan, builds)
+    out["runsheet.csv"] = write_runsheet_csv(mission, plan, builds)
     for name, s in sorted(fleet.drones.items()):
         out[f"{name}/trajectory.csv"] = write_trajectory_csv(fleet.times, s.pos, s.vel, s.acc)
     out["trajectory.mcap"] = write_mcap(

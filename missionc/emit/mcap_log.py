@@ -4,7 +4,9 @@ Input: Mission, Plan, Verdict, the fleet's dense samples and the built sorties. 
 bytes of `trajectory.mcap`, JSON messages with JSON Schemas:
 
 - `/scene` (foxglove.SceneUpdate, t = 0): workspace edges, obstacles, towers, wires,
-  targets, stations, homes and each sortie's autopilot path;
+  targets, stations, homes and each sortie's autopilot path, with text labels;
+- `/map` (foxglove.GeoJSON, t = 0): `map.geojson`, for the Map panel (the line, towers,
+  stations, targets, workspace and the autopilot paths);
 - `/drones/<d>/pose` (foxglove.PoseInFrame, frame `world`, every T_s), `/drones/<d>/location`
   (foxglove.LocationFix) and `/drones/<d>/state` (missionc.DroneState) every period T;
 - `/robustness` (missionc.Robustness, every T): per `always` clause, the robustness of its
@@ -12,7 +14,8 @@ bytes of `trajectory.mcap`, JSON messages with JSON Schemas:
 - `/events` (foxglove.Log): take-off, install, refill, landing, each clause's worst point and,
   in a replanned build, the event and what it changed (a warning at the event's time).
 
-Log times are nanoseconds of the mission clock (t = 0 at the epoch). Same input, same bytes:
+Log times are nanoseconds since the Unix epoch: t = 0 is `timing.start` (so the log lines up
+with flight logs), or the epoch itself when the mission has none. Same input, same bytes:
 LZ4 compression, fixed library string, canonical JSON, messages sorted by (time, topic), no
 attachment index.
 """
@@ -34,6 +37,8 @@ from numpy.typing import NDArray
 from missionc.canonical import canonical_json, e7_decimal, fmt_float
 from missionc.emit.autopilot import FleetSamples, SortieBuild
 from missionc.emit.geo import to_geodetic
+from missionc.emit.geojson import write_geojson
+from missionc.emit.map_features import map_features
 from missionc.emit.margins import clause_margins
 from missionc.emit.scene import FRAME, scene, stamp
 from missionc.ir.mission import Box, Mission, Obstacle
@@ -42,13 +47,14 @@ from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
 from missionc.resources import SCHEMA_DIR
 from missionc.stl.signals import payload_signal
-from missionc.vehicle.clock import samples_per_period
+from missionc.vehicle.clock import epoch_ns, samples_per_period
 
 FloatArray = NDArray[np.float64]
 
 LIBRARY = "missionc"
 
 SCHEMAS = {
+    "foxglove.GeoJSON": "foxglove/GeoJSON.json",
     "foxglove.SceneUpdate": "foxglove/SceneUpdate.json",
     "foxglove.PoseInFrame": "foxglove/PoseInFrame.json",
     "foxglove.LocationFix": "foxglove/LocationFix.json",
@@ -81,8 +87,9 @@ def schema_document(name: str) -> dict[str, Any]:
     return out
 
 
-def ns(t: float) -> int:
-    return round(t * 1e9)
+def ns(t: float, t0: int = 0) -> int:
+    """Log time of mission time t: nanoseconds after `t0` (`epoch_ns` of the mission)."""
+    return t0 + round(t * 1e9)
 
 
 def _yaw(vel: FloatArray) -> FloatArray:
@@ -188,19 +195,20 @@ def _drone_messages(
 ) -> list[Message]:
     """One drone's pose at every sample, its location and state at the coarse ones."""
     t = fleet.times
+    t0 = epoch_ns(mission.timing)
     s = fleet.drones[d]
     yaw = _yaw(s.vel)
     topic = f"/drones/{d}/pose"
     msgs: list[Message] = []
     for k in range(len(t)):
-        tn = ns(float(t[k]))
+        tn = ns(float(t[k]), t0)
         msgs.append((tn, topic, pose_bytes(tn, s.pos[k], float(yaw[k]))))
     lat, lon, alt = to_geodetic(mission.origin, s.pos[coarse])
     payload = payload_signal(mission, plan, d, t[coarse])
     speed = np.linalg.norm(s.vel[coarse], axis=1)
     for j, k in enumerate(coarse.tolist()):
         tk = float(t[k])
-        tn = ns(tk)
+        tn = ns(tk, t0)
         fix = {
             "timestamp": stamp(tn),
             "frame_id": FRAME,
@@ -234,11 +242,12 @@ def _robustness_messages(
 ) -> list[Message]:
     """The clauses' margins at the coarse samples, per clause, per kind and their minimum."""
     t = fleet.times
+    t0 = epoch_ns(mission.timing)
     margins = clause_margins(spec, mission, plan, fleet, coarse.astype(np.int64))
     kinds = sorted({m.kind for m in margins})
     msgs: list[Message] = []
     for j, k in enumerate(coarse.tolist()):
-        tn = ns(float(t[k]))
+        tn = ns(float(t[k]), t0)
         values = {m.field: _finite(float(m.values[j])) for m in margins}
         by_kind = {
             kind: _min_finite([float(m.values[j]) for m in margins if m.kind == kind])
@@ -265,7 +274,12 @@ def _messages(
     t = fleet.times
     stride = max(1, samples_per_period(mission.timing.period, mission.timing.sample_period))
     coarse = np.arange(0, len(t), stride)
-    msgs: list[Message] = [(0, "/scene", canonical_json(scene(mission, builds)))]
+    t0 = epoch_ns(mission.timing)
+    features = map_features(mission, plan, builds)
+    msgs: list[Message] = [
+        (t0, "/scene", canonical_json(scene(mission, builds, t0))),
+        (t0, "/map", canonical_json({"geojson": write_geojson(features, mission.name).decode()})),
+    ]
     names = sorted(fleet.drones)
     obs = sorted(mission.obstacles, key=lambda o: o.name)
     pos_c = {d: fleet.drones[d].pos[coarse] for d in names}
@@ -288,9 +302,9 @@ def _min_finite(xs: list[float]) -> float | None:
 
 
 def _log(
-    t: float, level: int, message: str, name: str, line: int, file: str
+    t: float, level: int, message: str, name: str, line: int, file: str, t0: int = 0
 ) -> tuple[int, str, bytes]:
-    tn = ns(t)
+    tn = ns(t, t0)
     doc = {
         "timestamp": stamp(tn),
         "level": level,
@@ -304,6 +318,7 @@ def _log(
 
 def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, str, bytes]]:
     src = os.path.basename(mission.source_file)
+    t0 = epoch_ns(mission.timing)
     out: list[tuple[int, str, bytes]] = []
     for dp in sorted(plan.drones, key=lambda p: p.drone):
         d = dp.drone
@@ -318,14 +333,17 @@ def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, s
                     d,
                     line,
                     src,
+                    t0,
                 )
             )
             for v in s.visits:
                 tline = mission.target(v.target).span.line
                 out.append(
-                    _log(v.end, LOG_INFO, f"{d} installs a diverter at {v.target}", d, tline, src)
+                    _log(
+                        v.end, LOG_INFO, f"{d} installs a diverter at {v.target}", d, tline, src, t0
+                    )
                 )
-            out.append(_log(s.land, LOG_INFO, f"{d} lands at {s.end_station}", d, line, src))
+            out.append(_log(s.land, LOG_INFO, f"{d} lands at {s.end_station}", d, line, src, t0))
             if i + 1 < len(sorties):
                 out.append(
                     _log(
@@ -335,6 +353,7 @@ def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, s
                         d,
                         line,
                         src,
+                        t0,
                     )
                 )
     for c in sorted(verdict.clauses, key=lambda c: c.name):
@@ -350,6 +369,7 @@ def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, s
                 "verify",
                 0,
                 src,
+                t0,
             )
         )
     return out
@@ -372,10 +392,12 @@ def write_mcap(
     metadata record."""
     msgs = _messages(mission, plan, verdict, spec, fleet, builds)
     src = os.path.basename(mission.source_file)
-    msgs.extend(_log(t, LOG_WARNING, text, "replan", 0, src) for t, text in notes)
+    t0 = epoch_ns(mission.timing)
+    msgs.extend(_log(t, LOG_WARNING, text, "replan", 0, src, t0) for t, text in notes)
     msgs.sort()
     topics: dict[str, str] = {
         "/scene": "foxglove.SceneUpdate",
+        "/map": "foxglove.GeoJSON",
         "/robustness": "missionc.Robustness",
     }
     topics["/events"] = "foxglove.Log"
@@ -410,7 +432,8 @@ def write_mcap(
             "mission": mission.name,
             "source_sha256": mission.source_sha256,
             "tool_version": tool_version,
-            "clock": "mission time; t = 0 at the epoch",
+            "clock": "mission time; t = 0 at "
+            + (mission.timing.start or "the epoch (the mission has no timing.start)"),
         },
     )
     if metadata:

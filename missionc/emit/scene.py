@@ -2,7 +2,8 @@
 
 Input: the Mission and the built sorties. Output: a JSON-ready SceneUpdate: workspace edges,
 obstacles, towers and wires of the power line, targets, stations, homes, and the autopilot
-path of every sortie, all in the `world` frame (local ENU metres).
+path of every sortie, all in the `world` frame (local ENU metres), with text labels (tower,
+station and target names, each sortie at its take-off).
 """
 
 from __future__ import annotations
@@ -39,15 +40,32 @@ def _cube(box: Box, color: dict[str, float]) -> dict[str, object]:
     }
 
 
-def _entity(eid: str, **prims: object) -> dict[str, object]:
+PRIMITIVES = ("arrows", "cubes", "spheres", "cylinders", "lines", "triangles", "texts", "models")
+"""The primitive lists of a foxglove.SceneEntity: every entity carries all of them."""
+
+
+def _entity(eid: str, t0: int = 0, **prims: object) -> dict[str, object]:
     return {
-        "timestamp": stamp(0),
+        "timestamp": stamp(t0),
         "frame_id": FRAME,
         "id": eid,
         "lifetime": {"sec": 0, "nsec": 0},
         "frame_locked": False,
         "metadata": [],
+        **{p: [] for p in PRIMITIVES},
         **prims,
+    }
+
+
+def _text(p: Any, text: str, size: float = 14.0) -> dict[str, object]:
+    """A label that faces the camera at a fixed size on screen."""
+    return {
+        "pose": {"position": _vec(p), "orientation": _IDENTITY},
+        "billboard": True,
+        "font_size": size,
+        "scale_invariant": True,
+        "color": _color(1.0, 1.0, 1.0, 1.0),
+        "text": text,
     }
 
 
@@ -75,11 +93,15 @@ def _box_edges(box: Box) -> list[tuple[float, float, float]]:
     return pts
 
 
-def scene(mission: Mission, builds: Mapping[tuple[str, int], SortieBuild]) -> dict[str, object]:
-    """The static scene (one SceneUpdate at t = 0)."""
+def scene(
+    mission: Mission, builds: Mapping[tuple[str, int], SortieBuild], t0: int = 0
+) -> dict[str, object]:
+    """The static scene (one SceneUpdate at t = 0, log time `t0`), with text labels on the
+    towers, the stations, the targets and the start of each sortie's path."""
     ents: list[dict[str, object]] = [
         _entity(
             "workspace",
+            t0,
             lines=[_line(_box_edges(mission.workspace), _color(0.6, 0.6, 0.6, 1), 2, 0.05)],
         )
     ]
@@ -89,23 +111,55 @@ def scene(mission: Mission, builds: Mapping[tuple[str, int], SortieBuild]) -> di
         ObstacleKind.BOX: _color(0.85, 0.2, 0.2, 0.5),
     }
     for o in sorted(mission.obstacles, key=lambda o: o.name):
-        ents.append(_entity(f"obstacle/{o.name}", cubes=[_cube(o.box, obstacle_color[o.kind])]))
+        ents.append(_entity(f"obstacle/{o.name}", t0, cubes=[_cube(o.box, obstacle_color[o.kind])]))
     for t in sorted(mission.targets, key=lambda t: t.name):
-        ents.append(_entity(f"target/{t.name}", cubes=[_cube(t.box, _color(0.1, 0.8, 0.2, 0.5))]))
+        above = (t.box.center[0], t.box.center[1], t.box.hi[2] + 0.3)
+        ents.append(
+            _entity(
+                f"target/{t.name}",
+                t0,
+                cubes=[_cube(t.box, _color(0.1, 0.8, 0.2, 0.5))],
+                texts=[_text(above, t.name, 10.0)],
+            )
+        )
     for s in sorted(mission.stations, key=lambda s: s.name):
-        ents.append(_entity(f"station/{s.name}", cubes=[_cube(s.box, _color(0.2, 0.4, 0.9, 0.4))]))
+        above = (s.box.center[0], s.box.center[1], s.box.hi[2] + 1.0)
+        ents.append(
+            _entity(
+                f"station/{s.name}",
+                t0,
+                cubes=[_cube(s.box, _color(0.2, 0.4, 0.9, 0.4))],
+                texts=[_text(above, s.name)],
+            )
+        )
     for h in sorted(mission.homes, key=lambda h: h.name):
-        ents.append(_entity(f"home/{h.name}", cubes=[_cube(h.box, _color(0.2, 0.8, 0.9, 0.3))]))
+        above = (h.box.center[0], h.box.center[1], h.box.hi[2] + 1.0)
+        ents.append(
+            _entity(
+                f"home/{h.name}",
+                t0,
+                cubes=[_cube(h.box, _color(0.2, 0.8, 0.9, 0.3))],
+                texts=[_text(above, h.name)],
+            )
+        )
     if mission.powerline is not None:
         for tw in sorted(mission.powerline.towers, key=lambda t: t.name):
             bx, by, bz = tw.base
             fx, fy = tw.footprint
             box = Box((bx - fx / 2, by - fy / 2, bz), (bx + fx / 2, by + fy / 2, bz + tw.height))
-            ents.append(_entity(f"tower/{tw.name}", cubes=[_cube(box, _color(0.4, 0.4, 0.45, 1))]))
+            top = (bx, by, bz + tw.height + 2.0)
+            ents.append(
+                _entity(
+                    f"tower/{tw.name}",
+                    t0,
+                    cubes=[_cube(box, _color(0.4, 0.4, 0.45, 1))],
+                    texts=[_text(top, tw.name, 16.0)],
+                )
+            )
         for w in sorted(mission.powerline.wires, key=lambda w: w.name):
             ents.append(
                 _entity(
-                    f"wire/{w.name}", lines=[_line(w.points, _color(0.1, 0.1, 0.1, 1), 0, 0.03)]
+                    f"wire/{w.name}", t0, lines=[_line(w.points, _color(0.1, 0.1, 0.1, 1), 0, 0.03)]
                 )
             )
     for (drone, k), b in sorted(builds.items()):
@@ -113,7 +167,9 @@ def scene(mission: Mission, builds: Mapping[tuple[str, int], SortieBuild]) -> di
         ents.append(
             _entity(
                 f"autopilot/{drone}/sortie-{k}",
+                t0,
                 lines=[_line(pts, _color(0.9, 0.8, 0.1, 1), 0, 0.04)],
+                texts=[_text(pts[1], f"{drone} sortie {k}", 12.0)],
                 metadata=[{"key": "items", "value": str(len(b.mission.items))}],
             )
         )

@@ -18,6 +18,20 @@ from missionc.emit import emit_artefacts
 ROOT = Path(__file__).resolve().parents[2]
 
 
+def strict(node: object) -> object:
+    """A Foxglove schema read strictly: every property required, no other allowed (the
+    official schemas leave both open; our messages must carry exactly their fields)."""
+    if isinstance(node, dict):
+        out = {k: strict(v) for k, v in node.items()}
+        if "properties" in node and node.get("type") == "object":
+            out["required"] = sorted(node["properties"])
+            out["additionalProperties"] = False
+        return out
+    if isinstance(node, list):
+        return [strict(v) for v in node]
+    return node
+
+
 @pytest.fixture(scope="module")
 def artefacts() -> dict[str, bytes]:
     m, p, t, v = S.build()
@@ -43,6 +57,10 @@ def test_mcap_reads_with_crcs_and_messages_match_their_schemas(
             doc = json.loads(schema.data)
             jsonschema.Draft202012Validator.check_schema(doc)
             assert doc["title"] == schema.name
+            if schema.name.startswith("foxglove."):  # the official schema, verbatim
+                vendored = ROOT / "schemas" / "foxglove" / f"{schema.name.split('.')[1]}.json"
+                assert doc == json.loads(vendored.read_text())
+                doc = strict(doc)
             validators[schema.id] = jsonschema.Draft202012Validator(doc)
         body = json.loads(message.data)
         validators[schema.id].validate(body)
@@ -56,7 +74,7 @@ def test_mcap_reads_with_crcs_and_messages_match_their_schemas(
         if channel.topic == "/events":
             events.append(body["message"])
     k = int(S.HORIZON / 0.05) + 1
-    assert topics["/scene"] == 1
+    assert topics["/scene"] == 1 and topics["/map"] == 1
     for d in ("d1", "d2"):
         assert topics[f"/drones/{d}/pose"] == k
         assert topics[f"/drones/{d}/location"] == int(S.HORIZON) + 1
