@@ -41,7 +41,8 @@ def _run(fw: str, seed: str) -> str:
 def test_same_bytes_in_separate_processes() -> None:
     for fw in ("ARDUPILOT", "PX4"):
         a, b = _run(fw, "1"), _run(fw, "4242")
-        assert a == b and a.count("\n") == 12  # 10 artefacts + state/plan.json, trajectory.json
+        # 10 artefacts, the map (GeoJSON, KML), the run sheet (md, csv) and the two state files
+        assert a == b and a.count("\n") == 16
     m, p, t, v = S.build()
     here = emit_artefacts(m, p, t, v, tool_version="0.1.0")
     lines = [f"{k} {hashlib.sha256(here[k]).hexdigest()}" for k in sorted(here)]

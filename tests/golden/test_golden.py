@@ -72,6 +72,17 @@ def canonical_text(rel: str, data: bytes) -> str:
     return data.decode("utf-8")
 
 
+def _item_budget(folder: Path) -> None:
+    """A pilot can check every mission on a tablet: 25 rows (home included) for three
+    diverters, two more per further diverter (hold and release), whatever the firmware."""
+    manifest = json.loads((folder / "manifest.json").read_text())
+    for drone in manifest["plan"]["drones"].values():
+        for s in drone["sorties"]:
+            rows = (folder / s["files"]["waypoints"]).read_text().splitlines()[1:]
+            assert len(rows) == s["export"]["items"] + 1
+            assert len(rows) <= 25 + 2 * (len(s["targets"]) - 3), s["files"]["waypoints"]
+
+
 @pytest.mark.parametrize("mission", FIXTURES)
 def test_golden_build(mission: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(ROOT)  # spans name the file as given: relative, as in a user's repo
@@ -82,6 +93,7 @@ def test_golden_build(mission: str, tmp_path: Path, monkeypatch: pytest.MonkeyPa
         for p in sorted(folder.rglob("*"))
         if p.is_file() and p.name != "build_results.json"
     }
+    _item_budget(folder)
     golden_dir = HERE / mission
     if UPDATE:
         if golden_dir.exists():
