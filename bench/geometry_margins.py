@@ -42,6 +42,7 @@ DEFAULT = [
     ROOT / "fixtures" / "line_1span.yaml",
     ROOT / "fixtures" / "line_10span.yaml",
     ROOT / "fixtures" / "paper_mockup.yaml",
+    ROOT / "fixtures" / "line_geo.yaml",
     ROOT / "tests" / "geometry" / "data" / "bent_two_wire.yaml",
     ROOT / "tests" / "geometry" / "data" / "rising_ground.yaml",
     ROOT / "tests" / "geometry" / "data" / "sloped_span.yaml",
