@@ -394,6 +394,11 @@ def write_results(rows: list[dict[str, object]], n: int, seed: int) -> None:
     counts = Counter(str(r["outcome"]) for r in rows)
     stages = Counter(str(r.get("stage", "?")) for r in rows)
     secs = sorted(float(str(r["seconds"])) for r in rows)
+    rhos = sorted(
+        float(str(r["robustness"]))
+        for r in rows
+        if r["outcome"] == "verified" and r.get("robustness") is not None
+    )
     RESULTS.mkdir(exist_ok=True)
     data = {"n": n, "seed": seed, "counts": dict(sorted(counts.items())), "missions": rows}
     (RESULTS / "sweep.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
@@ -417,6 +422,10 @@ def write_results(rows: list[dict[str, object]], n: int, seed: int) -> None:
         *(f"| {k} | {v} |" for k, v in sorted(stages.items())),
         "",
         f"Build time: median {secs[len(secs) // 2]:.1f} s, max {secs[-1]:.1f} s." if secs else "",
+        f"Verified robustness ρ of the {len(rhos)} verified builds: min {rhos[0]:.4f} m, median "
+        f"{rhos[len(rhos) // 2]:.4f} m, max {rhos[-1]:.4f} m."
+        if rhos
+        else "",
         f"Free space gained at the tightest hold: median {sorted(gained)[len(gained) // 2]:+.3f}"
         f" m, least {min(gained):+.3f} m, most {max(gained):+.3f} m."
         if gained

@@ -60,12 +60,13 @@ class Applied:
 
 
 def leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
-    """Seconds from rest at `a` to rest at `b` over the obstacles (the assignment's estimate)."""
+    """Seconds from rest at `a` to rest at `b` over the obstacles (the assignment's estimate:
+    a leg over the top is timed by its summed per-axis travel, the axes moving together, as
+    `LegTable.times` does, not as a stop at every corner)."""
     d = mission.drone(drone)
     pts = detour(np.asarray(a), np.asarray(b), obstacle_set(mission))
-    pieces = np.diff(np.stack(pts), axis=0)
-    secs = axis_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max))
-    return float(np.sum(secs))
+    travel = np.abs(np.diff(np.stack(pts), axis=0)).sum(axis=0)
+    return float(axis_time(travel, np.asarray(d.v_max), np.asarray(d.a_max)))
 
 
 def with_homes(mission: Mission, homes: Mapping[str, str]) -> Mission:
