@@ -9,13 +9,14 @@ import dataclasses
 import json
 import math
 import platform
+import posixpath
 import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -27,6 +28,7 @@ from missionc.ir.mission import Mission
 from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
 from missionc.output import differences, write_atomically
+from missionc.output.folder import mission_lock, os_problem
 from missionc.pipeline import BuildContext, BuildOptions, BuildState, run
 from missionc.summary import summarise
 
@@ -224,12 +226,13 @@ def _contingencies(
     return table.text(), files, table.to_json()
 
 
-def _build_results(path: str | Path, mission: str, ctx: BuildContext) -> bytes:
-    """`build_results.json`: the source, the wall time of each stage, versions and host
-    (the one file that differs between identical builds)."""
+def _build_results(source: str, mission: str, ctx: BuildContext) -> bytes:
+    """`build_results.json`: the copy of the mission file (relative to the folder), the wall
+    time of each stage, versions and host (the one file that differs between identical
+    builds; nothing reads it back)."""
     results = {
         "mission": mission,
-        "source": str(Path(path).resolve()),
+        "source": source,
         "timings_s": {k: round(v, 3) for k, v in ctx.timings.items()},
         "versions": _versions(),
         "host": {
@@ -277,16 +280,19 @@ def build(
             state, ctx, contingencies, jobs
         )
         later.update(extra)
+    assert state.stored is not None
+    later.update(state.stored.files)  # the copy of the inputs, hashed like every artefact
+    sections["source"] = {"mission": state.stored.mission, "files": sorted(state.stored.files)}
     if state.emission is not None:
         files["manifest.json"] = state.emission.manifest(sections=sections, later=later)
     files.update(later)
     files.update(_review_views(files, ctx))
-    files["build_results.json"] = _build_results(path, state.mission.name, ctx)
+    files["build_results.json"] = _build_results(state.stored.mission, state.mission.name, ctx)
     folder = Path(out_dir) / state.mission.name
     stale: tuple[str, ...] = ()
     changes = None
     if check_only:
-        stale = tuple(differences(folder, files))
+        stale = tuple(_differences(folder, files))
         if stale:
             from missionc.review.api import change_summary
 
@@ -306,15 +312,96 @@ def build(
     )
 
 
+def _differences(folder: Path, files: dict[str, bytes]) -> list[str]:
+    """`build --check`: the differences of `folder` from `files` (`output.differences`),
+    the replans written into it later verified against their own manifests; MC505 when
+    the folder cannot be read."""
+    try:
+        return differences(folder, files, lambda rel: _later_replan(folder, rel))
+    except OSError as exc:
+        raise os_problem(exc, folder, "read") from None
+
+
+def _later_replan(parent: Path, rel: str) -> list[str]:
+    """What is wrong with folder `rel` of the build in `parent`, a replan `missionc replan`
+    wrote there after the build: its files against the hashes its own manifest records (its
+    pictures and report drawn again from them), and the replan against its parent
+    (`read_build`: the recorded event applied again, its state verified to the recorded
+    verdict). Lines relative to `parent`."""
+    from missionc.output.compare import REPLAN_ROOT
+    from missionc.output.files import UnsafeFile
+    from missionc.replan import replan_folder
+    from missionc.replan.build_folder import read_build, read_manifest
+    from missionc.review.views import review_files
+
+    folder = parent / rel
+    try:
+        manifest = read_manifest(folder)
+        if "replan" not in manifest:
+            return [f"extra    {rel}/ (a build folder, but not a replan)"]
+        files = _hashed_files(folder, manifest)
+        expected: dict[str, bytes | str] = {**manifest["artefacts"]}
+        if files is not None:  # intact: its views must be what they say
+            expected.update(review_files(files, str(folder)))
+            expected["manifest.json"] = files["manifest.json"]
+        else:
+            expected["manifest.json"] = _sha256(folder / "manifest.json")
+        lines = differences(folder, expected, lambda sub: _later_replan(folder, sub))
+        if not lines:
+            event = read_build(folder).events[-1]
+            if replan_folder(event) != posixpath.join(REPLAN_ROOT, posixpath.basename(rel)):
+                return [f"invalid  {rel}/ (it holds the replan `{replan_folder(event)}`)"]
+    except MissionError as exc:
+        d = exc.diagnostics[0]
+        return [f"invalid  {rel}/ ({d.code}: {d.message})"]
+    except (OSError, UnsafeFile) as exc:  # changed while it was read
+        return [f"invalid  {rel}/ ({exc})"]
+    return [line[:9] + f"{rel}/" + line[9:] for line in lines]
+
+
+def _sha256(path: Path) -> str:
+    import hashlib
+
+    from missionc.output.files import MAX_BUILD_FILE_BYTES, read_regular
+
+    return hashlib.sha256(read_regular(path, MAX_BUILD_FILE_BYTES, follow=False)).hexdigest()
+
+
+def _hashed_files(folder: Path, manifest: dict[str, Any]) -> dict[str, bytes] | None:
+    """The manifest and the files it hashes, read from `folder`; None unless all intact."""
+    import hashlib
+
+    from missionc.output.files import MAX_BUILD_FILE_BYTES, UnsafeFile, read_inside
+
+    out: dict[str, bytes] = {}
+    try:
+        for rel, sha in [("manifest.json", None), *manifest["artefacts"].items()]:
+            data = read_inside(folder, rel, MAX_BUILD_FILE_BYTES)
+            if sha is not None and hashlib.sha256(data).hexdigest() != sha:
+                return None
+            out[rel] = data
+    except (UnsafeFile, OSError):
+        return None
+    return out
+
+
 def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path, str]]:
     """Replan a finished build after each event: a verified build of its own written into
     `build_dir/replan/<event>/`, from the plan and trajectory saved in the build folder
     (`state/`). `build_dir` may itself be a replanned build (`.../replan/<event>/`): the
     events then chain (each at or after the last, MC602; the drones lost before take no new
-    work). Returns (folder, summary) per event; for a folder without saved state (an
-    older build) the plan is computed again and each summary ends with a note saying so."""
+    work). Returns (folder, summary) per event. The build folder is read as data (see
+    `replan.build_folder`), under the lock of the build it descends from."""
+    from missionc.replan.build_folder import root_build
+
+    with mission_lock(root_build(Path(build_dir))):  # no build swaps the folder meanwhile
+        return _replan_locked(Path(build_dir), event_texts)
+
+
+def _replan_locked(build_dir: Path, event_texts: Sequence[str]) -> list[tuple[Path, str]]:
     from missionc.replan import parse_event, replan_files, replan_folder
     from missionc.replan.build_folder import check_next, read_build
+    from missionc.review.views import review_files
 
     b = read_build(build_dir)
     chain = ""
@@ -334,11 +421,8 @@ def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path
             unavailable=b.lost,
             closed=b.closed,
         )
-        folder = Path(build_dir) / replan_folder(event)
-        from missionc.review.views import review_files
-
+        folder = build_dir / replan_folder(event)
         files.update(review_files(files, str(folder)))
-        write_atomically(folder, files)
-        summary = result.summary() + chain + (f"\nnote: {b.note}" if b.note else "")
-        out.append((folder, summary))
+        write_atomically(folder, files, locked=True)
+        out.append((folder, result.summary() + chain))
     return out

@@ -60,7 +60,8 @@ def assign_options(fn: F) -> F:
 def _print_diagnostics(
     diags: Sequence[Diagnostic], fmt: str, texts: Mapping[str, str] | None = None
 ) -> None:
-    """Render `diags`; `texts` gives the text of pseudo-files (a command-line event)."""
+    """Render `diags`, quoting lines of `texts` only (file → text: what the loader parsed,
+    or a command-line event); no file is opened to quote it."""
     if not diags:
         return
     if fmt == "json":
@@ -68,14 +69,7 @@ def _print_diagnostics(
     elif fmt == "github":
         click.echo(render_github(diags))
     else:
-        sources: dict[str, str] = dict(texts or {})
-        for d in diags:
-            if d.span and d.span.file not in sources:
-                try:
-                    sources[d.span.file] = Path(d.span.file).read_text(encoding="utf-8")
-                except (OSError, UnicodeDecodeError):
-                    pass
-        click.echo(render_human(diags, sources), err=True)
+        click.echo(render_human(diags, texts or {}), err=True)
 
 
 def _run(fmt: str, fn: Callable[[], int], texts: Mapping[str, str] | None = None) -> None:
@@ -83,7 +77,7 @@ def _run(fmt: str, fn: Callable[[], int], texts: Mapping[str, str] | None = None
     try:
         code = fn()
     except MissionError as exc:
-        _print_diagnostics(exc.diagnostics, fmt, texts)
+        _print_diagnostics(exc.diagnostics, fmt, {**exc.sources, **(texts or {})})
         n = sum(1 for d in exc.diagnostics if d.severity.value == "error")
         if fmt == "human":
             click.echo(f"{n} error(s)", err=True)
@@ -122,11 +116,13 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
 
     def body() -> int:
         errors: list[Diagnostic] = []
+        sources: dict[str, str] = {}
         for f in files:
             try:
                 result = api.check(f)
             except MissionError as exc:
                 errors.extend(exc.diagnostics)
+                sources.update(exc.sources)
                 continue
             _print_diagnostics(result.warnings, fmt)
             if not wanted:
@@ -134,7 +130,7 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
             for kind in wanted:
                 sys.stdout.write(api.emit_ir(result.mission, kind))
         if errors:
-            raise MissionError(errors)
+            raise MissionError(errors, sources)
         return 0
 
     _run(fmt, body)
@@ -247,6 +243,7 @@ def build(
         ]
         results: list[api.BuildResult] = []
         errors: list[Diagnostic] = []
+        sources: dict[str, str] = {}
         if jobs == 1 or len(files) == 1:
             outcomes = []
             for a in jobs_args:
@@ -254,6 +251,7 @@ def build(
                     outcomes.append(_build_one(a))
                 except MissionError as exc:
                     errors.extend(exc.diagnostics)
+                    sources.update(exc.sources)
         else:
             from concurrent.futures import ProcessPoolExecutor
 
@@ -265,6 +263,7 @@ def build(
                         outcomes.append(fut.result())
                     except MissionError as exc:
                         errors.extend(exc.diagnostics)
+                        sources.update(exc.sources)
         results.extend(outcomes)
         stale = False
         for r in results:
@@ -295,7 +294,7 @@ def build(
                 click.echo(f"{r.mission}: contingencies (drone lost at a sortie boundary)")
                 click.echo(r.contingencies)
         if errors:
-            raise MissionError(errors)
+            raise MissionError(errors, sources)
         return 1 if stale else 0
 
     _run(fmt, body)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import difflib
 import enum
 import json
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 
@@ -50,11 +50,20 @@ class Diagnostic:
 
 
 class MissionError(Exception):
-    """Raised by a stage that found errors; carries every diagnostic it collected."""
+    """Raised by a stage that found errors; carries every diagnostic it collected and the
+    text of the files they point into (`sources`: file → text, the only text a renderer
+    quotes; a diagnostic never shows a line of a file the loader did not parse)."""
 
-    def __init__(self, diagnostics: Sequence[Diagnostic]) -> None:
+    def __init__(
+        self, diagnostics: Sequence[Diagnostic], sources: Mapping[str, str] | None = None
+    ) -> None:
         self.diagnostics = tuple(sorted(diagnostics, key=Diagnostic.sort_key))
+        self.sources = dict(sources or {})
         super().__init__("; ".join(f"{d.code}: {d.message}" for d in self.diagnostics))
+
+    def __reduce__(self) -> tuple[type[MissionError], tuple[object, ...]]:
+        """Pickled whole (a build in a worker process raises it to the parent)."""
+        return (MissionError, (self.diagnostics, self.sources))
 
 
 @dataclass
@@ -101,23 +110,41 @@ def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
     return None
 
 
-def render_human(diags: Sequence[Diagnostic], sources: dict[str, str]) -> str:
-    """Compiler-style text: location, severity and code, the source line and a caret."""
+QUOTE_WIDTH = 160
+"""Characters of a source line quoted under a diagnostic (a window around the column)."""
+
+
+def _quote(line: str, span: Span) -> list[str]:
+    """The source line (a window of it around the span when it is long) and a caret."""
+    text = line.replace("\t", " ")
+    col = span.column - 1
+    width = 1
+    if span.end_line == span.line and span.end_column > span.column:
+        width = span.end_column - span.column
+    start = 0
+    if len(text) > QUOTE_WIDTH:
+        start = max(0, min(col - QUOTE_WIDTH // 3, len(text) - QUOTE_WIDTH))
+        text = text[start : start + QUOTE_WIDTH]
+    col -= start
+    width = max(1, min(width, len(text) - col))
+    gutter = f"{span.line:>4} | "
+    return [gutter + text, " " * (len(gutter) + col) + "^" * width]
+
+
+def render_human(diags: Sequence[Diagnostic], sources: Mapping[str, str]) -> str:
+    """Compiler-style text: location, severity and code, the source line and a caret
+    (quoted from `sources` only)."""
     out: list[str] = []
+    split: dict[str, list[str]] = {}
     for d in diags:
         loc = f"{d.span}: " if d.span else ""
         out.append(f"{loc}{d.severity.value}[{d.code}]: {d.message}")
         if d.span and d.span.file in sources:
-            lines = sources[d.span.file].splitlines()
+            if d.span.file not in split:
+                split[d.span.file] = sources[d.span.file].splitlines()
+            lines = split[d.span.file]
             if 1 <= d.span.line <= len(lines):
-                text = lines[d.span.line - 1].replace("\t", " ")
-                width = 1
-                if d.span.end_line == d.span.line and d.span.end_column > d.span.column:
-                    width = d.span.end_column - d.span.column
-                width = max(1, min(width, len(text) - d.span.column + 1))
-                gutter = f"{d.span.line:>4} | "
-                out.append(gutter + text)
-                out.append(" " * (len(gutter) + d.span.column - 1) + "^" * width)
+                out.extend(_quote(lines[d.span.line - 1], d.span))
         for note in d.notes:
             out.append(f"  note: {note}")
         if d.hint:

@@ -31,6 +31,7 @@ from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 
 if TYPE_CHECKING:
+    from missionc.check.inputs import StoredSource
     from missionc.emit import Emission
 
 
@@ -56,6 +57,8 @@ class BuildContext:
 @dataclass(frozen=True)
 class BuildState:
     source: Path
+    stored: StoredSource | None = None
+    """The copy of the files the mission was loaded from, for the build folder's source/."""
     mission: Mission | None = None
     spec: Spec | None = None
     plan: Plan | None = None
@@ -71,9 +74,10 @@ def _need(value: Any, what: str) -> Any:
 
 
 def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.check.mission_file import load_mission
+    from missionc.check.inputs import source_files
+    from missionc.check.mission_file import load_mission_files
 
-    mission = load_mission(s.source)
+    mission, inputs = load_mission_files(s.source)
     o = ctx.options
     if o.assign_time_limit is not None or o.assign_gap is not None or o.formulation is not None:
         solver = dataclasses.replace(
@@ -85,7 +89,7 @@ def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
             formulation=o.formulation or mission.solver.formulation,
         )
         mission = dataclasses.replace(mission, solver=solver)
-    return dataclasses.replace(s, mission=mission)
+    return dataclasses.replace(s, mission=mission, stored=source_files(inputs))
 
 
 def stage_lower(s: BuildState, ctx: BuildContext) -> BuildState:

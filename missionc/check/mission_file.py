@@ -1,7 +1,9 @@
 """Loading a mission file: bytes → YAML with positions → schema → resolved Mission IR.
 
-Input: a path (or text and a display name). Output: a `Mission`; or a `MissionError` whose
-diagnostics (MC1xx for syntax and shape, MC2xx for meaning) point at file:line:col.
+Input: a path (or text and a display name, or the `Inputs` to read it from). Output: a
+`Mission`; or a `MissionError` whose diagnostics (MC1xx for syntax and shape, MC2xx for
+meaning) point at file:line:col, at most `limits.MAX_DIAGNOSTICS` of them (a note counts the
+rest), and whose `sources` hold the text of the file, the only text diagnostics may quote.
 """
 
 from __future__ import annotations
@@ -9,49 +11,73 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+from missionc.check import buildable
+from missionc.check.inputs import FileInputs, Inputs, decode
 from missionc.check.resolve import resolve
-from missionc.diagnostics import DiagnosticSink, MissionError
+from missionc.diagnostics import Diagnostic, DiagnosticSink, MissionError, Severity
 from missionc.ir.mission import Mission
 from missionc.ir.span import Span
-from missionc.syntax import formula_parser
+from missionc.syntax import formula_parser, limits
 from missionc.syntax.schema import validate
 from missionc.syntax.yaml_source import load_yaml
 
 
 def read_source(path: str | Path) -> tuple[str, str]:
-    """(text, sha256 of the bytes) of a mission file; MC105 if unreadable or not UTF-8."""
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        sink = DiagnosticSink()
-        sink.error("MC105", f"cannot read {p}: {exc.strerror}", None, hint="check the path")
-        raise MissionError(sink.items) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
-        sink = DiagnosticSink()
-        sink.error(
-            "MC105",
-            "the mission file is not valid UTF-8",
-            Span(str(p), line, col),
-            hint="save the file as UTF-8",
+    """(text, sha256 of the bytes) of a mission file; MC105 if unreadable, not a regular file
+    or not UTF-8, MC107 if larger than `limits.MAX_FILE_BYTES`."""
+    inputs = FileInputs(path)
+    raw = inputs.read(inputs.mission_rel)
+    return decode(inputs, inputs.mission_rel, raw), hashlib.sha256(raw).hexdigest()
+
+
+def _capped(diagnostics: tuple[Diagnostic, ...], file: str) -> list[Diagnostic]:
+    """The first `MAX_DIAGNOSTICS` diagnostics (in file order) and a note counting the rest."""
+    if len(diagnostics) <= limits.MAX_DIAGNOSTICS:
+        return list(diagnostics)
+    rest = len(diagnostics) - limits.MAX_DIAGNOSTICS
+    kept = list(diagnostics[: limits.MAX_DIAGNOSTICS])
+    last = kept[-1].span or Span(file, 1, 1)
+    kept.append(
+        Diagnostic(
+            "MC107",
+            f"{rest} more diagnostic(s) not shown",
+            last,
+            "fix the ones above first",
+            Severity.NOTE,
         )
-        raise MissionError(sink.items) from None
-    return text, hashlib.sha256(raw).hexdigest()
+    )
+    return kept
 
 
-def load_mission_text(text: str, file: str, sha256: str | None = None) -> Mission:
-    """Parse, validate and resolve mission text; `file` names it in diagnostics."""
-    if sha256 is None:
-        sha256 = hashlib.sha256(text.encode("utf-8")).hexdigest()
+def _not_text(text: str, file: str) -> None:
+    size = len(text.encode("utf-8", errors="surrogatepass"))
+    if size > limits.MAX_FILE_BYTES:
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC107",
+                    f"the mission file is {size:,} bytes, more than the "
+                    f"{limits.MAX_FILE_BYTES:,} a mission file may have",
+                    Span(file, 1, 1),
+                    "is this the mission file? A mission file is a few kilobytes",
+                )
+            ]
+        )
     if "\x00" in text:
-        sink = DiagnosticSink()
         line = text[: text.index("\x00")].count("\n") + 1
-        sink.error("MC101", "the mission file contains a NUL character", Span(file, line, 1))
-        raise MissionError(sink.items)
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC101",
+                    "the mission file contains a NUL character",
+                    Span(file, line, 1),
+                    "is this a text file? Save the mission as UTF-8 text",
+                )
+            ]
+        )
+
+
+def _load(text: str, file: str, sha256: str, inputs: Inputs | None) -> Mission:
     data, smap = load_yaml(text, file)
     if not isinstance(data, dict):
         sink = DiagnosticSink()
@@ -62,13 +88,50 @@ def load_mission_text(text: str, file: str, sha256: str | None = None) -> Missio
             hint="start with `mission: <name>`",
         )
         raise MissionError(sink.items)
-    problems = validate(data, smap)
+    problems = validate(data, smap) or buildable.before_resolve(data, smap)
     if problems:
         raise MissionError(problems)
-    return resolve(data, smap, sha256, formula_parser.parse_formula, formula_parser.check_formula)
+    mission = resolve(
+        data,
+        smap,
+        sha256,
+        formula_parser.parse_formula,
+        formula_parser.check_formula,
+        inputs=inputs,
+    )
+    problems = buildable.after_resolve(mission, smap)
+    if problems:
+        raise MissionError(problems)
+    return mission
+
+
+def load_mission_text(
+    text: str, file: str, sha256: str | None = None, inputs: Inputs | None = None
+) -> Mission:
+    """Parse, validate and resolve mission text; `file` names it in diagnostics, `inputs`
+    reads the files it names (none without it)."""
+    if sha256 is None:
+        sha256 = hashlib.sha256(text.encode("utf-8", errors="surrogatepass")).hexdigest()
+    _not_text(text, file)  # not text to quote: no source in its diagnostics
+    try:
+        return _load(text, file, sha256, inputs)
+    except MissionError as exc:
+        raise MissionError(_capped(exc.diagnostics, file), {file: text}) from None
+
+
+def load_inputs(inputs: Inputs) -> Mission:
+    """Load the mission whose files `inputs` reads (the mission file first)."""
+    raw = inputs.read(inputs.mission_rel)
+    text = decode(inputs, inputs.mission_rel, raw)
+    return load_mission_text(text, inputs.mission_name, hashlib.sha256(raw).hexdigest(), inputs)
+
+
+def load_mission_files(path: str | Path) -> tuple[Mission, FileInputs]:
+    """Load and check the mission file at `path`; also the files it was loaded from."""
+    inputs = FileInputs(path)
+    return load_inputs(inputs), inputs
 
 
 def load_mission(path: str | Path) -> Mission:
     """Load and check the mission file at `path`."""
-    text, sha = read_source(path)
-    return load_mission_text(text, str(path), sha)
+    return load_mission_files(path)[0]

@@ -137,13 +137,43 @@ def _tower_obstacles(spec: LineSpec, spans: list[SpanGeometry]) -> list[Obstacle
     return obstacles
 
 
+def _n_pieces(spec: LineSpec, sg: SpanGeometry) -> int:
+    """How many boxes approximate one wire of span `sg`."""
+    return max(1, math.ceil(sg.length / min(spec.wire_piece, spec.spacing)))
+
+
+def _n_points(sg: SpanGeometry) -> int:
+    """How many points draw one wire of span `sg` (one every 5 m)."""
+    return max(2, math.ceil(sg.length / 5.0) + 1)
+
+
+@dataclass(frozen=True, slots=True)
+class LineSizes:
+    """How many objects `generate(spec)` makes, known before it makes them."""
+
+    targets: int
+    obstacles: int
+    wire_points: int
+
+
+def sizes(spec: LineSpec) -> LineSizes:
+    """The number of targets, obstacles and wire points of the line, from the spans'
+    lengths, the spacing and the wire piece, without generating anything."""
+    spans = _spans(spec)
+    wires = len(spec.wires)
+    return LineSizes(
+        targets=wires * sum(sg.n_targets for sg in spans),
+        obstacles=len(spec.towers) + wires * sum(_n_pieces(spec, sg) for sg in spans),
+        wire_points=wires * sum(_n_points(sg) for sg in spans),
+    )
+
+
 def _wire_obstacles(
     spec: LineSpec, sg: SpanGeometry, w: WireSpec, pa: Vec3, pb: Vec3
 ) -> list[Obstacle]:
     """Wire obstacles: bounding boxes of pieces of wire, inflated by the clearance."""
     out: list[Obstacle] = []
-    piece = min(spec.wire_piece, spec.spacing)
-    n_pieces = max(1, math.ceil(sg.length / piece))
+    n_pieces = _n_pieces(spec, sg)
     for j in range(n_pieces):
         s0, s1 = j / n_pieces, (j + 1) / n_pieces
         ends = [_wire_point(pa, pb, w.sag, s) for s in (s0, s1)]
@@ -217,7 +247,7 @@ def generate(spec: LineSpec) -> GeneratedLine:
                 tb.base[1] + w.lateral * left[1],
                 tb.base[2] + tb.height + w.height,
             )
-            n_pts = max(2, math.ceil(sg.length / 5.0) + 1)
+            n_pts = _n_points(sg)
             pts = tuple(_wire_point(pa, pb, w.sag, i / (n_pts - 1)) for i in range(n_pts))
             wires.append(
                 Wire(

@@ -12,7 +12,11 @@ import math
 from collections.abc import Callable
 from typing import Any
 
-from missionc.check import powerline
+import numpy as np
+
+from missionc.check import buildable, powerline
+from missionc.check.inputs import Inputs
+from missionc.check.overlaps import first_overlaps
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.events import BY_NAME, Event, Pool
 from missionc.ir.events.fields import C
@@ -43,10 +47,11 @@ from missionc.ir.mission import (
 )
 from missionc.ir.mission import Export as ExportOptions
 from missionc.ir.span import Span
+from missionc.syntax import limits
 from missionc.syntax.units import Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
 from missionc.vehicle.clock import divides
-from missionc.vehicle.legtime import leg_time
+from missionc.vehicle.legtime import axis_time
 
 FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
 
@@ -54,9 +59,11 @@ FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
 class _Ctx:
     """The checking context: the source map, the sink, and the names declared so far."""
 
-    def __init__(self, smap: SourceMap, sink: DiagnosticSink) -> None:
+    def __init__(self, smap: SourceMap, sink: DiagnosticSink, inputs: Inputs | None = None) -> None:
         self.smap = smap
         self.sink = sink
+        self.inputs = inputs
+        """Reads the files the mission names (relative to the mission file); None: none."""
         self.names: dict[str, Span] = {}
         self.broken: set[str] = set()
         """Stations defined with errors: no follow-up diagnostics about them."""
@@ -90,7 +97,7 @@ class _Ctx:
                 return 0.0
             return default
         try:
-            return to_si(value, dim)
+            si = to_si(value, dim)
         except ValueError as exc:
             self.sink.error(
                 "MC103",
@@ -99,6 +106,11 @@ class _Ctx:
                 hint='plain numbers are SI; strings may carry a unit, e.g. "2 min"',
             )
             return default if default is not None else 0.0
+        problem = limits.magnitude_problem(si, dim)
+        if problem:
+            self.sink.error("MC103", problem, self.span(path), hint="is a digit too many?")
+            return default if default is not None else 0.0
+        return si
 
     def vec(self, value: Any, dim: Dim, path: Path) -> Vec3:
         if not isinstance(value, list):
@@ -128,10 +140,13 @@ def resolve(
     sha256: str,
     parse_formula: FormulaParser | None = None,
     check_formula: Callable[..., list[Any]] | None = None,
+    *,
+    inputs: Inputs | None = None,
 ) -> Mission:
-    """Build the Mission IR from schema-valid data; raise MissionError with MC2xx findings."""
+    """Build the Mission IR from schema-valid data; raise MissionError with MC2xx findings.
+    `inputs` reads the files the mission names (paths relative to the mission file)."""
     sink = DiagnosticSink()
-    c = _Ctx(smap, sink)
+    c = _Ctx(smap, sink, inputs)
     o = data["origin"]
     origin = Origin(float(o["lat"]), float(o["lon"]), c.q(o["alt"], Dim.LENGTH, ("origin", "alt")))
     ws = c.box(data["workspace"], ("workspace",), "the workspace") or Box((0, 0, 0), (0, 0, 0))
@@ -140,7 +155,7 @@ def resolve(
 
     line = None
     if "powerline" in data:
-        line = _powerline(c, data["powerline"], declare)
+        line = _powerline(c, data["powerline"], declare, (len(targets), len(obstacles)))
         if line is not None:
             targets.extend(line.targets)
             obstacles.extend(line.obstacles)
@@ -301,7 +316,8 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
             c.span(()),
             hint="add `targets:` or a `powerline:` section whose spans fit diverters",
         )
-    for t in targets:
+    hits = first_overlaps([t.box for t in targets], [ob.box for ob in obstacles])
+    for t, hit in zip(targets, hits, strict=True):
         if not t.box.inside(ws):
             c.sink.error(
                 "MC205",
@@ -309,17 +325,16 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
                 t.span,
                 hint="enlarge the workspace or move the target",
             )
-        for ob in obstacles:
-            if t.box.intersects(ob.box):
-                c.sink.error(
-                    "MC204",
-                    f"target `{t.name}` overlaps obstacle `{ob.name}`",
-                    t.span,
-                    hint="move the target, or reduce the obstacle's clearance"
-                    if ob.kind is not ObstacleKind.BOX
-                    else "move the target or the obstacle",
-                )
-                break
+        if hit is not None:
+            ob = obstacles[hit]
+            c.sink.error(
+                "MC204",
+                f"target `{t.name}` overlaps obstacle `{ob.name}`",
+                t.span,
+                hint="move the target, or reduce the obstacle's clearance"
+                if ob.kind is not ObstacleKind.BOX
+                else "move the target or the obstacle",
+            )
 
 
 def _requirements(
@@ -363,7 +378,10 @@ def _towers(c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]) ->
     towers: list[Tower] = []
     for i, t in enumerate(d["towers"]):
         p: Path = (*base, "towers", i)
+        errors = len(c.sink.items)
         pos = [c.q(v, Dim.LENGTH, (*p, "position", k)) for k, v in enumerate(t["position"])]
+        if len(c.sink.items) > errors:
+            continue  # a position that is not a length: no follow-up about where it stands
         fp = t.get("footprint", [2.0, 2.0])
         foot = (
             c.q(fp[0], Dim.LENGTH, (*p, "footprint", 0)),
@@ -422,9 +440,11 @@ def _wires(c: _Ctx, d: dict[str, Any]) -> list[powerline.WireSpec]:
 
 
 def _powerline(
-    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool]
+    c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool], given: tuple[int, int]
 ) -> powerline.GeneratedLine | None:
-    """The targets and obstacles of a `powerline` section (MC217, MC218), or None."""
+    """The targets and obstacles of a `powerline` section (MC217, MC218; MC217 and MC221
+    from `buildable.line_problems` before anything is generated, with the `given` numbers
+    of targets and obstacles the file lists), or None."""
     base: Path = ("powerline",)
     towers = _towers(c, d, declare)
     if towers is None:
@@ -461,6 +481,8 @@ def _powerline(
         c.q(d.get("clearance", 0.5), Dim.LENGTH, (*base, "clearance")),
         c.q(d.get("wire_piece", 5.0), Dim.LENGTH, (*base, "wire_piece")),
     )
+    for diag in buildable.line_problems(spec, c.smap, given):
+        c.sink.items.append(diag)
     if c.sink.has_errors or len(towers) < 2:
         return None
     line = powerline.generate(spec)
@@ -487,11 +509,13 @@ def _timing(c: _Ctx, d: dict[str, Any]) -> Timing:
     period = c.q(d.get("period"), Dim.TIME, (*p, "period"), 1.0)
     sample = c.q(d.get("sample"), Dim.TIME, (*p, "sample"), 0.05)
     ok = True
+    shortest = {"horizon": 0.0, "period": limits.MIN_PERIOD, "sample": limits.MIN_SAMPLE}
     for name, v in (("horizon", horizon), ("period", period), ("sample", sample)):
-        if v <= 0:
+        if v <= 0 or v < shortest[name]:
             c.sink.error(
                 "MC214",
-                f"`timing.{name}` must be positive",
+                f"`timing.{name}` must be positive"
+                + (f" and at least {shortest[name]:g} s" if shortest[name] else ""),
                 c.span((*p, name)),
                 hint="durations are seconds, greater than 0",
             )
@@ -815,17 +839,18 @@ def _check_horizon(
     """MC209: a target no active drone can reach, hold and leave to a station within T_N
     (counting from the drone's `available_from`)."""
     active = [d for d in drones if d.role is DroneRole.ACTIVE] or drones
-    worst: tuple[float, Target | None] = (0.0, None)
-    for t in targets:
-        best = math.inf
-        centre = t.box.center
-        for d in active:
-            go = leg_time(d.pad, centre, d.v_max, d.a_max)
-            back = min(leg_time(centre, s.box.center, d.v_max, d.a_max) for s in stations)
-            best = min(best, d.available_from + go + timing.t_install + back)
-        if best > worst[0]:
-            worst = (best, t)
-    need, target = worst
+    if not targets or not stations:
+        return
+    centres = np.array([t.box.center for t in targets], dtype=np.float64)
+    homes = np.array([s.box.center for s in stations], dtype=np.float64)
+    best = np.full(len(targets), math.inf)
+    for d in active:  # all targets at once: the leg-time estimate takes arrays
+        v, a = np.asarray(d.v_max), np.asarray(d.a_max)
+        go = axis_time(centres - np.asarray(d.pad), v, a)
+        back = axis_time(homes[None, :, :] - centres[:, None, :], v, a).min(axis=1)
+        best = np.minimum(best, d.available_from + go + timing.t_install + back)
+    k = int(np.argmax(best))
+    need, target = float(best[k]), targets[k]
     if target is not None and need > timing.horizon:
         late = "wait until a drone is available, " if any(d.available_from for d in active) else ""
         c.sink.error(

@@ -22,6 +22,7 @@ from missionc.emit.waypoints import cruise_window, deviation, path_positions, re
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
+from missionc.vehicle.autopilot_path import COORDINATE_RESOLUTION
 from missionc.vehicle.firmware import profile_for
 from missionc.vehicle.primitives import sample
 from missionc.verify.safety import check_safety
@@ -30,8 +31,6 @@ FloatArray = NDArray[np.float64]
 
 CATCH_UP = 0.95
 """Fraction of the drone's speed limit a leg may use to catch up after a slow take-off."""
-COORDINATE_RESOLUTION = 0.02
-"""m: what 1e-7 degree and millimetre altitudes can represent (≈ 1.1 cm, rounded up)."""
 
 
 @dataclass(frozen=True, slots=True)

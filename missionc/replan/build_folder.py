@@ -1,15 +1,17 @@
 """Reading a build folder to replan it: what `missionc replan BUILD_DIR --event ...` and
 `missionc build` (for the events of the mission file, and `--contingencies`) start from.
 
-`read_build(build_dir)` → BuildInputs (Mission, Plan, Trajectory of a finished build, and
-where the plan came from): the mission is loaded again from the source recorded in
-`build_results.json` (MC606 when that file is gone or its SHA-256 differs from the
-manifest's); the plan and trajectory are read back, exactly, from `state/plan.json` and
-`state/trajectory.json` (MC606 when a file is gone, its SHA-256 differs from the one the
-manifest records, or it is malformed or of another mission). A folder built before the
-state files existed (its manifest records none) falls back to computing the plan and
-trajectory again with the deterministic assign and optimise stages, and says so in `note`.
-`load_build(build_dir)` → (Mission, Plan, Trajectory), the same without the note.
+A build folder is data, never a pointer: everything is read from inside it, and nothing its
+files name is opened outside it. `read_build(build_dir)` → BuildInputs (Mission, Plan,
+Trajectory of a finished build): the manifest is read first (a regular file, strict JSON,
+the shape of `schemas/manifest.schema.json`); the mission is loaded again from the copy of its
+inputs the build put in `source/` (the paths and SHA-256 the manifest records; no symbolic
+link followed, nothing outside `source/` read); the plan and trajectory are read back,
+exactly, from `state/plan.json` and `state/trajectory.json` with the SHA-256 the manifest
+records. MC606 when any of this does not hold: a hash missing or different, a file gone,
+malformed, or of another mission. `build_results.json` is never read: it is the one file
+that differs between identical builds, and nothing checks it.
+`load_build(build_dir)` → (Mission, Plan, Trajectory).
 
 A replanned build (`replan/<event>/`, or `contingencies/<event>/`, inside the build it
 replans; its manifest has a `replan` section) is read too, so that events chain: its parent
@@ -20,11 +22,12 @@ mission (every name a sortie uses exists in it, and verifying them gives the ver
 manifest records). The drones lost in the chain (`BuildInputs.lost`) take no new work, and
 `check_next(inputs, event)` (MC602) keeps the next event at or after the last one.
 The stations the chain closed and its landing sites (`BuildInputs.closed`) stay closed to new
-sorties. MC606 when any of this does not hold.
+sorties. `root_build(folder)` is the build a chain of replans starts from.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -32,15 +35,21 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import jsonschema
+import jsonschema.exceptions
+
+from missionc.check.inputs import StoredInputs
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.events import Event, names
 from missionc.ir.events.record import MalformedRecord, event_from_record
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
+from missionc.output.files import MAX_BUILD_FILE_BYTES, UnsafeFile, read_inside
 from missionc.replan.applied import Applied
 from missionc.replan.handlers import handler_for
 from missionc.replan.merge import replanned_mission
+from missionc.resources import SCHEMA_DIR
 from missionc.statefiles.read import plan_from_data, trajectory_from_data
 from missionc.statefiles.write import STATE_PLAN, STATE_TRAJECTORY
 
@@ -53,6 +62,7 @@ manifest records (written with 6 decimals)."""
 
 
 _AGAIN = "replan the parent build again (`missionc replan PARENT --event ...`)"
+_BUILD = "build again (`missionc build MISSION -o DIR`) before replanning"
 
 
 def _fail(message: str, hint: str) -> MissionError:
@@ -61,14 +71,11 @@ def _fail(message: str, hint: str) -> MissionError:
 
 @dataclass(frozen=True)
 class BuildInputs:
-    """What replanning starts from. `from_state`: the plan and trajectory were read from the
-    build folder; otherwise they were computed again, and `note` says so."""
+    """What replanning starts from: the mission, plan and trajectory of a build folder."""
 
     mission: Mission
     plan: Plan
     trajectory: Trajectory
-    from_state: bool
-    note: str | None = None
     events: tuple[Event, ...] = ()
     """For a replanned build, the events it was replanned after, the first first."""
     lost: tuple[str, ...] = ()
@@ -80,100 +87,106 @@ class BuildInputs:
     uses them, and a drone on the ground in one takes no more work."""
 
 
-def _read_state(
-    folder: Path, rel: str, sha256: str, hint: str = "build again before replanning"
-) -> object:
+def _strict(name: str) -> object:
+    raise ValueError(f"{name} is not a JSON number")
+
+
+def read_json(folder: Path, rel: str, hint: str, sha256: str | None = None) -> Any:
+    """The JSON document `rel` of the build in `folder` (a regular file inside it, strict
+    JSON: no NaN or Infinity), checked against `sha256` when given; MC606 otherwise."""
     try:
-        data = (folder / rel).read_bytes()
+        data = read_inside(folder, rel, MAX_BUILD_FILE_BYTES)
+    except UnsafeFile as exc:
+        raise _fail(f"`{folder / rel}` is not read: {exc.reason}", hint) from None
     except OSError as exc:
-        raise _fail(
-            f"`{folder / rel}`, which the manifest records, is gone ({exc.strerror})", hint
-        ) from exc
-    if hashlib.sha256(data).hexdigest() != sha256:
+        raise _fail(f"`{folder / rel}` is gone or unreadable ({exc.strerror})", hint) from None
+    if sha256 is not None and hashlib.sha256(data).hexdigest() != sha256:
         raise _fail(
             f"`{folder / rel}` changed since the build (its SHA-256 is not the manifest's)", hint
         )
     try:
-        return json.loads(data)
+        return json.loads(data, parse_constant=_strict)
     except ValueError as exc:
-        raise _fail(f"`{folder / rel}` is not JSON ({exc})", hint) from exc
+        raise _fail(f"`{folder / rel}` is not JSON ({exc})", hint) from None
 
 
-def _read_manifest(folder: Path) -> tuple[dict[str, Any], dict[str, Any] | None]:
-    """The manifest of the build in `folder` and its `build_results.json` (None for a
-    replanned build, whose manifest has a `replan` section)."""
-    try:
-        manifest = json.loads((folder / "manifest.json").read_text())
-        replanned = isinstance(manifest, dict) and "replan" in manifest
-        results = None if replanned else json.loads((folder / "build_results.json").read_text())
-    except (OSError, ValueError) as exc:
+def _read_state(folder: Path, rel: str, hashes: dict[str, Any], hint: str = _BUILD) -> object:
+    if not isinstance(hashes.get(rel), str):
+        raise _fail(f"the manifest of `{folder}` records no SHA-256 of {rel}", hint)
+    return read_json(folder, rel, hint, hashes[rel])
+
+
+@functools.cache
+def _manifest_validator() -> jsonschema.protocols.Validator:
+    schema = json.loads((SCHEMA_DIR / "manifest.schema.json").read_text(encoding="utf-8"))
+    return jsonschema.Draft202012Validator(schema)
+
+
+def read_manifest(folder: Path) -> dict[str, Any]:
+    """The manifest of the build in `folder`, of the shape of its schema (MC606 otherwise)."""
+    manifest = read_json(
+        folder, "manifest.json", "give the folder `missionc build` wrote, e.g. build/paper_mockup"
+    )
+    error = jsonschema.exceptions.best_match(_manifest_validator().iter_errors(manifest))
+    if error is not None:
+        at = "/".join(str(p) for p in error.absolute_path) or "the top level"
         raise _fail(
-            f"`{folder}` is not a finished build folder ({exc})",
+            f"`{folder / 'manifest.json'}` is not a missionc manifest (malformed at {at})",
             "give the folder `missionc build` wrote, e.g. build/paper_mockup",
-        ) from exc
-    return manifest, results
-
-
-def _source_mission(results: dict[str, Any], manifest: dict[str, Any]) -> Mission:
-    """The mission loaded again from the source of the build, unchanged since."""
-    from missionc.check.mission_file import load_mission
-
-    source = Path(results["source"])
-    if not source.is_file():
-        raise _fail(
-            f"the mission file `{source}` of the build is gone",
-            "run replan from the folder the build was made in, or build again",
         )
-    mission = load_mission(source)
-    want = manifest.get("mission", {}).get("source_sha256")
-    if want and want != mission.source_sha256:
+    assert isinstance(manifest, dict)
+    return manifest
+
+
+def _source_mission(folder: Path, manifest: dict[str, Any]) -> Mission:
+    """The mission loaded again from the copy of its inputs in `folder`'s source/,
+    the one the build was made from."""
+    from missionc.check.mission_file import load_inputs
+
+    source = manifest.get("source")
+    if not isinstance(source, dict):
         raise _fail(
-            f"the mission file `{source}` changed since the build",
-            "build again before replanning",
+            f"the manifest of `{folder}` records no copy of the mission file (a build by a "
+            "missionc from before source/ existed)",
+            _BUILD,
+        )
+    mission = load_inputs(StoredInputs(folder, source["mission"], manifest["artefacts"]))
+    if mission.source_sha256 != manifest["mission"]["source_sha256"]:
+        raise _fail(
+            f"`{folder / source['mission']}` is not the mission file the manifest records",
+            _BUILD,
         )
     return mission
-
-
-def _computed_again(folder: Path, mission: Mission) -> BuildInputs:
-    """The plan and trajectory of a build without state files, computed again."""
-    from missionc.assign import assign
-    from missionc.trajectory import optimise
-
-    plan = assign(mission)
-    note = (
-        f"`{folder}` has no {STATE_PLAN} (built by an older missionc): its plan and "
-        "trajectory were computed again from the mission file; build again to replan "
-        "from the saved state"
-    )
-    return BuildInputs(mission, plan, optimise(mission, plan), False, note)
 
 
 def read_build(build_dir: str | Path) -> BuildInputs:
     """The mission, plan and trajectory of the build in `build_dir` (see the module doc)."""
     folder = Path(build_dir)
-    manifest, results = _read_manifest(folder)
-    if results is None:
+    manifest = read_manifest(folder)
+    if "replan" in manifest:
         return _read_replanned(folder, manifest)
-    mission = _source_mission(results, manifest)
-    hashes = manifest.get("artefacts", {})
-    recorded = [rel for rel in (STATE_PLAN, STATE_TRAJECTORY) if rel in hashes]
-    if not recorded:
-        return _computed_again(folder, mission)
-    if len(recorded) == 1:
-        raise _fail(
-            f"the manifest of `{folder}` records {recorded[0]} but not the other state file",
-            "build again before replanning",
-        )
+    mission = _source_mission(folder, manifest)
+    hashes = manifest["artefacts"]
     plan = plan_from_data(
-        _read_state(folder, STATE_PLAN, hashes[STATE_PLAN]), mission, where=str(folder / STATE_PLAN)
+        _read_state(folder, STATE_PLAN, hashes), mission, where=str(folder / STATE_PLAN)
     )
     trajectory = trajectory_from_data(
-        _read_state(folder, STATE_TRAJECTORY, hashes[STATE_TRAJECTORY]),
+        _read_state(folder, STATE_TRAJECTORY, hashes),
         mission,
         plan,
         where=str(folder / STATE_TRAJECTORY),
     )
-    return BuildInputs(mission, plan, trajectory, True)
+    return BuildInputs(mission, plan, trajectory)
+
+
+def root_build(folder: Path) -> Path:
+    """The build a replanned build in `folder` descends from (`folder` itself for a build):
+    up through `…/replan/<event>` and `…/contingencies/<row>` while a build is there."""
+    while (
+        folder.parent.name in CHAIN_FOLDERS and (folder.parent.parent / "manifest.json").is_file()
+    ):
+        folder = folder.parent.parent
+    return folder
 
 
 def event_from_json(data: object, *, where: str = "the event") -> Event:
@@ -220,7 +233,12 @@ def _check_verdict(
 def _parent_of(folder: Path) -> Path:
     """The build a replanned build in `folder` replans (`<parent>/replan/<event>/`)."""
     parent = folder.parent.parent
-    if folder.parent.name not in CHAIN_FOLDERS or not (parent / "manifest.json").is_file():
+    linked = folder.is_symlink() or folder.parent.is_symlink()  # the chain stays in the build
+    if (
+        linked
+        or folder.parent.name not in CHAIN_FOLDERS
+        or not (parent / "manifest.json").is_file()
+    ):
         raise _fail(
             f"`{folder}` is a replanned build, but not inside the build folder it replans "
             f"(`{parent}` is not a build)",
@@ -263,18 +281,15 @@ def _replanned_state(
 ) -> tuple[Mission, Plan, Trajectory]:
     """The mission derived from `applied` and the plan and trajectory of `folder`'s state,
     checked against it and against the verdict the manifest records."""
-    hashes = manifest.get("artefacts", {})
-    missing = [rel for rel in (STATE_PLAN, STATE_TRAJECTORY) if rel not in hashes]
-    if missing:
-        raise _fail(f"the manifest of `{folder}` records no {' or '.join(missing)}", _AGAIN)
+    hashes = manifest["artefacts"]
     plan = plan_from_data(
-        _read_state(folder, STATE_PLAN, hashes[STATE_PLAN], _AGAIN),
+        _read_state(folder, STATE_PLAN, hashes, _AGAIN),
         applied.mission,
         where=str(folder / STATE_PLAN),
     )
     mission = replanned_mission(applied, plan)
     trajectory = trajectory_from_data(
-        _read_state(folder, STATE_TRAJECTORY, hashes[STATE_TRAJECTORY], _AGAIN),
+        _read_state(folder, STATE_TRAJECTORY, hashes, _AGAIN),
         mission,
         plan,
         where=str(folder / STATE_TRAJECTORY),
@@ -298,8 +313,6 @@ def _read_replanned(folder: Path, manifest: dict[str, Any]) -> BuildInputs:
         mission,
         plan,
         trajectory,
-        base.from_state,
-        base.note,
         (*base.events, event),
         tuple(sorted(lost)),
         applied.time,

@@ -10,6 +10,8 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 
+from missionc.output.files import MAX_BUILD_FILE_BYTES, Kind, UnsafeFile, entries, read_inside
+
 UNSTABLE = frozenset({"build_results.json"})
 """Files that differ between identical builds (timings, host): never compared."""
 
@@ -22,19 +24,25 @@ DERIVED_FILES = frozenset({"report.html"})
 
 
 class FolderFiles(Mapping[str, bytes]):
-    """The files under `root` (recursively), read when asked for."""
+    """The regular files under `root` (recursively), read when asked for; a symbolic link
+    is neither followed nor listed, a file that is no longer regular reads as empty."""
 
     def __init__(self, root: Path) -> None:
         self.root = Path(root)
-        self._paths = sorted(
-            p.relative_to(self.root).as_posix() for p in self.root.rglob("*") if p.is_file()
+        self._paths = (
+            sorted(e.rel for e in entries(self.root) if e.kind is Kind.FILE)
+            if self.root.is_dir()
+            else []
         )
         self._set = frozenset(self._paths)
 
     def __getitem__(self, rel: str) -> bytes:
         if rel not in self._set:
             raise KeyError(rel)
-        return (self.root / rel).read_bytes()
+        try:
+            return read_inside(self.root, rel, MAX_BUILD_FILE_BYTES)
+        except UnsafeFile:
+            return b""
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._paths)

@@ -44,6 +44,7 @@ from missionc.ir.formula import (
     Until,
 )
 from missionc.ir.span import Span
+from missionc.syntax import limits
 
 Locate = Callable[[int, int], Span]
 
@@ -123,15 +124,59 @@ def _syntax_error(exc: lark.UnexpectedInput, text: str, locate: Locate) -> Diagn
     )
 
 
+_CHAINS = frozenset({"and_", "or_"})
+"""Rules whose left-nested chains become one n-ary node (one level of nesting)."""
+
+
+def _too_long(text: str, locate: Locate) -> Diagnostic | None:
+    if len(text) <= limits.MAX_FORMULA_LENGTH:
+        return None
+    return Diagnostic(
+        "MC108",
+        f"the formula is {len(text):,} characters long, more than the "
+        f"{limits.MAX_FORMULA_LENGTH:,} a requirement may have",
+        locate(0, 1),
+        "split it into several requirements (each is a clause of its own)",
+    )
+
+
+def _too_deep(tree: lark.Tree[lark.Token], locate: Locate) -> Diagnostic | None:
+    """MC108 at the first node nested deeper than `limits.MAX_FORMULA_DEPTH` (a chain of
+    one operator, `a and b and c`, is one level); an explicit stack, no recursion."""
+    stack: list[tuple[lark.Tree[lark.Token], int]] = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > limits.MAX_FORMULA_DEPTH:
+            return Diagnostic(
+                "MC108",
+                f"the formula nests operators more than {limits.MAX_FORMULA_DEPTH} deep",
+                locate(node.meta.start_pos, node.meta.end_pos),
+                "write the requirement flatter, or as several requirements",
+            )
+        for child in node.children:
+            if isinstance(child, lark.Tree):
+                same_chain = child.data == node.data and node.data in _CHAINS
+                stack.append((child, depth if same_chain else depth + 1))
+    return None
+
+
 def parse_formula(text: str, locate: Locate, horizon: float) -> Formula:
     """Parse one formula; interval bounds are evaluated (`T` = `horizon`), not checked.
 
-    Raises MissionError (MC104 syntax error, MC211 unknown signal name or non-constant bound).
+    Raises MissionError (MC104 syntax error, MC108 a formula longer or deeper than `limits`
+    allows, MC103 a number that is not finite or beyond `limits.MAX_FORMULA_CONSTANT`, MC211
+    unknown signal name or non-constant bound).
     """
+    long = _too_long(text, locate)
+    if long is not None:
+        raise MissionError([long])
     try:
         tree = _parser().parse(text)
     except lark.UnexpectedInput as exc:
         raise MissionError([_syntax_error(exc, text, locate)]) from None
+    deep = _too_deep(tree, locate)
+    if deep is not None:
+        raise MissionError([deep])
     builder = _Builder(locate, horizon)
     formula = builder.formula(tree)
     if builder.errors:
@@ -160,16 +205,17 @@ class _Builder:
         rule = t.data
         if rule == "implies":
             return Implies(self.formula(t.children[0]), self.formula(t.children[1]), sp)
-        if rule in ("and_", "or_"):
+        if rule in _CHAINS:
             cls = And if rule == "and_" else Or
-            parts: list[Formula] = []
-            for c in t.children:
-                sub = self.formula(c)
-                # flatten left-nested chains of the same operator into one n-ary node
-                if isinstance(sub, cls) and isinstance(c, lark.Tree) and c.data == rule:
-                    parts.extend(sub.children)
-                else:
-                    parts.append(sub)
+            # a left-nested chain of the same operator is one n-ary node; walked down its
+            # left spine, not by recursion (a chain may be thousands long)
+            rights: list[lark.Tree[lark.Token] | lark.Token] = []
+            node: lark.Tree[lark.Token] | lark.Token = t
+            while isinstance(node, lark.Tree) and node.data == rule:
+                left, right = node.children
+                rights.append(right)
+                node = left
+            parts = [self.formula(node), *(self.formula(r) for r in reversed(rights))]
             return cls(tuple(parts), sp)
         if rule == "not_":
             return Not(self.formula(t.children[0]), sp)
@@ -195,7 +241,7 @@ class _Builder:
         sp = self.span(t)
         rule = t.data
         if rule == "number":
-            return Const(float(str(t.children[0])), sp)
+            return self.finite(Const(float(str(t.children[0])), sp))
         if rule == "horizon":
             return Const(float(self.horizon), sp)
         if rule == "neg":
@@ -205,7 +251,13 @@ class _Builder:
             return Arith(ArithOp.SUB, Const(0.0, sp), inner, sp)
         if rule == "arith":
             left, op, right = t.children
-            return Arith(ArithOp(str(op)), self.expr(left), self.expr(right), sp)
+            e = Arith(ArithOp(str(op)), self.expr(left), self.expr(right), sp)
+            a, b, value = const_value(e.left), const_value(e.right), const_value(e)
+            if a is not None and b is not None and value is not None:
+                within = abs(a) <= limits.MAX_FORMULA_CONSTANT >= abs(b)
+                if within:  # report where a constant expression leaves the range, once
+                    self.finite(Const(value, sp))
+            return e
         if rule == "signal":
             name, *drones = t.children
             assert isinstance(name, lark.Token)
@@ -220,6 +272,22 @@ class _Builder:
                 kind = SignalKind.X
             return Signal(kind, tuple(str(d) for d in drones), sp)
         raise AssertionError(f"unexpected expression rule {rule}")  # pragma: no cover
+
+    def finite(self, c: Const) -> Const:
+        """`c`, after an MC103 when its value is not finite or beyond the largest constant
+        (`limits.MAX_FORMULA_CONSTANT`): such a number reaches the solvers as NaN or inf."""
+        if not abs(c.value) <= limits.MAX_FORMULA_CONSTANT:
+            self.errors.append(
+                Diagnostic(
+                    "MC103",
+                    f"the number {c.value:g} is beyond the largest a formula may use "
+                    f"(±{limits.MAX_FORMULA_CONSTANT:g})",
+                    c.span,
+                    "signals are metres, m/s and diverter counts: is a digit too many?",
+                )
+            )
+            return Const(0.0, c.span)
+        return c
 
     def interval(self, t: lark.Tree[lark.Token] | lark.Token) -> TimeInterval:
         assert isinstance(t, lark.Tree)

@@ -8,12 +8,16 @@ from __future__ import annotations
 
 import functools
 import json
+import re
+from collections.abc import Iterator
 from typing import Any
 
 import jsonschema
+import jsonschema.validators
 
 from missionc.diagnostics import Diagnostic, did_you_mean
 from missionc.resources import SCHEMA_DIR
+from missionc.syntax import limits
 from missionc.syntax.units import UNITS, Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
 
@@ -30,6 +34,27 @@ def load_schema(name: str = "mission.schema.json") -> dict[str, Any]:
     with open(SCHEMA_DIR / name, encoding="utf-8") as f:
         schema: dict[str, Any] = json.load(f)
     return schema
+
+
+@functools.cache
+def _anchored(pattern: str) -> re.Pattern[str]:
+    """A schema pattern with ECMA-262's `$` (the end of the text; Python's `$` also matches
+    before a final newline, which let `"d2\\n"` pass as a name)."""
+    if pattern.endswith("$") and not pattern.endswith("\\$"):
+        pattern = pattern[:-1] + r"\Z"
+    return re.compile(pattern)
+
+
+def _pattern(
+    validator: Any, pattern: str, instance: Any, schema: dict[str, Any]
+) -> Iterator[jsonschema.ValidationError]:
+    if validator.is_type(instance, "string") and not _anchored(pattern).search(instance):
+        yield jsonschema.ValidationError(f"{instance!r} does not match {pattern!r}")
+
+
+_Validator = jsonschema.validators.extend(  # type: ignore[no-untyped-call]
+    jsonschema.Draft202012Validator, {"pattern": _pattern}
+)
 
 
 def _resolve(schema: dict[str, Any], root: dict[str, Any]) -> dict[str, Any]:
@@ -50,7 +75,7 @@ def _describe(schema: dict[str, Any]) -> str | None:
 
 def validate(data: Any, smap: SourceMap) -> list[Diagnostic]:
     root = load_schema()
-    validator = jsonschema.Draft202012Validator(root)
+    validator = _Validator(root)
     out: list[Diagnostic] = []
     seen: set[tuple[Path, str]] = set()
     for err in sorted(
@@ -65,12 +90,17 @@ def validate(data: Any, smap: SourceMap) -> list[Diagnostic]:
                     continue
                 seen.add(((*path, key), "extra"))
                 where = ".".join(map(str, path)) or "the top level"
+                hint = (  # past the diagnostics shown, no time spent on hints
+                    did_you_mean(key, allowed)
+                    if len(out) < limits.MAX_DIAGNOSTICS
+                    else "remove the fields the schema does not know"
+                )
                 out.append(
                     Diagnostic(
                         "MC102",
-                        f"unknown field `{key}` in {where}",
+                        f"unknown field `{_cut(key, 40)}` in {where}",
                         smap.span((*path, key), key=True),
-                        did_you_mean(key, allowed),
+                        hint,
                     )
                 )
             continue
@@ -108,7 +138,7 @@ def validate(data: Any, smap: SourceMap) -> list[Diagnostic]:
             out.append(
                 Diagnostic(
                     "MC103",
-                    f"invalid {quantity.value} {err.instance!r}: {reason}",
+                    f"invalid {quantity.value} {_short(err.instance)}: {reason}",
                     smap.span(path),
                     _units_hint(quantity),
                 )
@@ -135,6 +165,16 @@ def _units_hint(dim: Dim) -> str:
     return f'write a number in SI units or a string like "5 {next(iter(UNITS[dim]))}" ({units})'
 
 
+def _short(value: object, width: int = 40) -> str:
+    """`value` as Python writes it, cut to `width` characters for a message."""
+    text = repr(value)
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
+def _cut(text: str, width: int = 200) -> str:
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
 def _message(err: jsonschema.ValidationError) -> str:
     where = ".".join(map(str, err.absolute_path)) or "the mission"
     v = err.validator
@@ -144,11 +184,13 @@ def _message(err: jsonschema.ValidationError) -> str:
         )
     if v == "enum":
         options = ", ".join(f"`{o}`" for o in list(err.validator_value))  # type: ignore[arg-type]
-        return f"`{where}` must be one of {options}, got {err.instance!r}"
+        return f"`{where}` must be one of {options}, got {_short(err.instance)}"
     if v == "pattern":
-        return f"`{where}` is not a valid name: {err.instance!r}"
+        return f"`{where}` is not a valid name: {_short(err.instance)}"
+    if v == "maxLength":
+        return f"`{where}` is longer than {err.validator_value} characters: {_short(err.instance)}"
     if v in ("minItems", "maxItems"):
         return f"`{where}` has the wrong number of items ({len(list(err.instance))})"  # type: ignore[arg-type]
     if v in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
-        return f"`{where}` is out of range: {err.message}"
-    return f"`{where}`: {err.message}"
+        return f"`{where}` is out of range: {_cut(err.message)}"
+    return f"`{where}`: {_cut(err.message)}"

@@ -3,6 +3,12 @@
 Input: mission file text. Output: plain Python data (dicts, lists, scalars) and a map from
 each value's path (tuple of keys and indices) to its Span, so that later stages can point
 diagnostics at the exact line and column. Duplicate keys are diagnostics, not silent overwrites.
+
+Before anything is built, one pass over the parser's events (iterative, no node is made)
+bounds the nesting depth and the number of nodes with aliases expanded
+(`limits.MAX_YAML_DEPTH`, `limits.MAX_YAML_NODES`: MC107), so that an alias bomb or a
+file nested thousands deep is a diagnostic, not hours of work or a crash. A number that is not
+a finite float (`.nan`, `.inf`, an integer of 400 digits) is MC103 where it is written.
 """
 
 from __future__ import annotations
@@ -13,8 +19,9 @@ from typing import Any
 
 import yaml
 
-from missionc.diagnostics import DiagnosticSink, MissionError
+from missionc.diagnostics import Diagnostic, DiagnosticSink, MissionError
 from missionc.ir.span import Span
+from missionc.syntax import limits
 
 Path = tuple[str | int, ...]
 
@@ -49,6 +56,72 @@ def _span(file: str, node: yaml.Node) -> Span:
 
 _SCALAR_LOADER = yaml.SafeLoader("")
 
+_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's parser when PyYAML has it (ten times faster, same marks), else PyYAML's own."""
+
+_NODE_EVENTS = (yaml.ScalarEvent, yaml.AliasEvent)
+_START_EVENTS = (yaml.SequenceStartEvent, yaml.MappingStartEvent)
+_END_EVENTS = (yaml.SequenceEndEvent, yaml.MappingEndEvent)
+
+
+def _too_big(file: str, mark: Any, message: str, hint: str) -> MissionError:
+    line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+    return MissionError([Diagnostic("MC107", message, Span(file, line, col), hint)])
+
+
+def _bound_structure(text: str, file: str) -> None:
+    """MC107 when the document nests deeper than `MAX_YAML_DEPTH` or holds more than
+    `MAX_YAML_NODES` nodes with its aliases expanded; one pass over the events."""
+    count = 0
+    stack: list[list[Any]] = []  # per open collection: [count at start, anchor, reach, depth]
+    sizes: dict[str, tuple[int, int]] = {}  # per anchor: (nodes, levels) of what it names
+    for ev in yaml.parse(text, Loader=_LOADER):
+        if isinstance(ev, _START_EVENTS):
+            depth = len(stack) + 1
+            stack.append([count, ev.anchor, depth, depth])
+            count += 1
+            reach = depth
+        elif isinstance(ev, _NODE_EVENTS):
+            nodes, levels = (
+                sizes.get(ev.anchor or "", (1, 0)) if isinstance(ev, yaml.AliasEvent) else (1, 0)
+            )
+            if isinstance(ev, yaml.ScalarEvent) and ev.anchor:
+                sizes[ev.anchor] = (1, 0)
+            count += nodes
+            reach = len(stack) + levels
+            if stack:
+                stack[-1][2] = max(stack[-1][2], reach)
+        elif isinstance(ev, _END_EVENTS):
+            start, anchor, reach, depth = stack.pop()
+            if stack:
+                stack[-1][2] = max(stack[-1][2], reach)
+            if anchor:
+                sizes[anchor] = (count - start, reach - depth + 1)
+            continue
+        else:
+            continue
+        if reach > limits.MAX_YAML_DEPTH:
+            raise _too_big(
+                file,
+                ev.start_mark,
+                f"the file nests lists and mappings more than {limits.MAX_YAML_DEPTH} deep "
+                "(aliases expanded)",
+                "a mission file nests a few levels deep: look for unclosed brackets or an "
+                "alias that names a whole section",
+            )
+        if count > limits.MAX_YAML_NODES:
+            raise _too_big(
+                file,
+                ev.start_mark,
+                f"the file holds more than {limits.MAX_YAML_NODES} values (aliases expanded)",
+                "aliases (`*name`) repeat what their anchor names: nested, they multiply; "
+                "write the values out, or split the mission",
+            )
+
+
+def _cut(text: str, width: int = 24) -> str:
+    return text if len(text) <= width else f"{text[: width - 1]}… ({len(text)} characters)"
+
 
 def _scalar(node: yaml.ScalarNode) -> Any:
     return _SCALAR_LOADER.construct_object(node, deep=True)
@@ -59,7 +132,8 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
     smap = SourceMap(file, text)
     sink = DiagnosticSink()
     try:
-        root = yaml.compose(text, Loader=yaml.SafeLoader)
+        _bound_structure(text, file)
+        root = yaml.compose(text, Loader=_LOADER)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
@@ -117,10 +191,20 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
         assert isinstance(node, yaml.ScalarNode)
         smap.scalar_styles[path] = node.style
         try:
-            return _scalar(node)
+            value = _scalar(node)
         except (yaml.YAMLError, ValueError, OverflowError) as exc:
-            sink.error("MC101", f"cannot read value {node.value!r}: {exc}", _span(file, node))
+            sink.error("MC101", f"cannot read value {_cut(node.value)!r}: {exc}", _span(file, node))
             return None
+        if limits.beyond_float(value):
+            sink.error(
+                "MC103",
+                f"`{_cut(node.value)}` is not a finite number",
+                _span(file, node),
+                hint="numbers must be finite and within the float range (about 1.8e308); "
+                "NaN and infinity are not values of a mission",
+            )
+            return None
+        return value
 
     data = build(root, ())
     sink.check()

@@ -468,6 +468,13 @@ def _tightest(
     return tuple(tight_labels)
 
 
+def solver_name(mission: Mission, drones: tuple[str, ...]) -> str:
+    """CasADi's name for the NLP of `drones`, made of their indices in the mission: a CasADi
+    name is an identifier without `__`, and a drone's name need not be one (`d__2`)."""
+    index = {d.name: i for i, d in enumerate(mission.drones)}
+    return "nlp_" + "_".join(str(index[d]) for d in drones)
+
+
 def solve_group(
     mission: Mission,
     lay: Layout,
@@ -516,7 +523,9 @@ def solve_group(
     reg = max(mission.objective.energy_weight, 1e-6)
     f = -xm[lay.rho] + reg * ENERGY_GAIN / T**3 * ca.sumsqr(ca.mtimes(var.d_mat, xm))
     opts = _ipopt_options(mission, hessian, max_seconds)
-    solver = ca.nlpsol(name, "ipopt", {"x": xm, "f": f, "g": g_all}, opts)
+    solver = ca.nlpsol(
+        solver_name(mission, lay.drones), "ipopt", {"x": xm, "f": f, "g": g_all}, opts
+    )
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg_all, ubg=ubg_all)
     stats = solver.stats()
     xs = np.asarray(sol["x"]).ravel()

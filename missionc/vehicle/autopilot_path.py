@@ -11,6 +11,10 @@ from __future__ import annotations
 
 from missionc.ir.mission import Mission
 
+COORDINATE_RESOLUTION = 0.02
+"""m: what 1e-7 degree and millimetre altitudes can represent (≈ 1.1 cm, rounded up): the
+finest path tolerance the mission files can keep (MC503)."""
+
 MIN_LEG_SPEED = 0.2
 """m/s: slowest leg speed an autopilot is asked for (ArduPilot ignores slower speeds)."""
 

@@ -145,7 +145,7 @@ def _check_second_failure(parent: Path, text: str) -> None:
 
 def test_a_replanned_folder_reads_back_exactly_what_replan_made(base: Path, d1_at_50: Path) -> None:
     b = _same_as_replan(base, "d1 fails at 50", d1_at_50)
-    assert b.lost == ("d1",) and b.time == 50.0 and b.from_state
+    assert b.lost == ("d1",) and b.time == 50.0
     # the replan `missionc build` made for the mission file's event reads back too
     d1_lost = read_build(base / "replan" / "d1_lost")
     assert [e.name for e in d1_lost.events] == ["d1_lost"] and d1_lost.lost == ("d1",)

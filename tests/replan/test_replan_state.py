@@ -1,6 +1,6 @@
 """The saved state of a build (state/plan.json, state/trajectory.json): exact round trip,
-MC606 for files that are malformed, tampered with or of another mission, the fallback for
-folders without state, and the same replan from a build and from `missionc replan`."""
+MC606 for files that are malformed, tampered with or of another mission or whose hash the
+manifest does not record, and the same replan from a build and from `missionc replan`."""
 
 from __future__ import annotations
 
@@ -50,7 +50,7 @@ def _round_trip(m: Mission, p: Plan, tr: Trajectory) -> tuple[Plan, Trajectory]:
 @pytest.fixture(scope="module")
 def mockup_build(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The mock-up built as a user would (relative path: its spans differ from those of the
-    mission `load_build` reloads from the absolute path in build_results.json)."""
+    mission `load_build` reloads from the copy in the folder's source/)."""
     with pytest.MonkeyPatch.context() as mp:
         mp.chdir(ROOT)
         return api.build(Path("fixtures/paper_mockup.yaml"), tmp_path_factory.mktemp("b")).folder
@@ -99,7 +99,6 @@ def test_the_build_writes_the_state_and_the_manifest_records_it(mockup_build: Pa
         data = (mockup_build / rel).read_bytes()
         assert manifest["artefacts"][rel] == hashlib.sha256(data).hexdigest()
     b = read_build(mockup_build)
-    assert b.from_state and b.note is None
     _, p, tr = built()  # the same mission solved in this process
     assert b.plan == p and b.trajectory == tr
 
@@ -172,21 +171,18 @@ def test_mc606_for_a_tampered_or_missing_state_file(mockup_build: Path, tmp_path
     assert "is gone" in err.value.diagnostics[0].message
 
 
-def test_a_folder_without_state_falls_back_to_computing_and_says_so(
-    mockup_build: Path, tmp_path: Path
-) -> None:
+def test_a_manifest_without_the_state_hashes_is_mc606(mockup_build: Path, tmp_path: Path) -> None:
+    """A missing hash is not a reason to trust a file: the state is read only with the
+    SHA-256 the manifest records (a folder without them is not replanned from)."""
     copy = tmp_path / "paper_mockup"
     shutil.copytree(mockup_build, copy)
-    shutil.rmtree(copy / "state")
     manifest = json.loads((copy / "manifest.json").read_bytes())
-    for rel in (STATE_PLAN, STATE_TRAJECTORY):
-        del manifest["artefacts"][rel]
+    del manifest["artefacts"][STATE_PLAN]
     (copy / "manifest.json").write_text(json.dumps(manifest))
-    b = read_build(copy)
-    assert not b.from_state and b.note and "computed again" in b.note
-    assert b.plan == read_build(mockup_build).plan
-    [(_, summary)] = api.replan(copy, ["d2 fails at 30"])
-    assert summary.splitlines()[-1].startswith("note: ")
+    with pytest.raises(MissionError) as err:
+        read_build(copy)
+    [d] = err.value.diagnostics
+    assert d.code == "MC606" and f"records no SHA-256 of {STATE_PLAN}" in d.message
 
 
 def _messages(mcap: bytes) -> list[tuple[str, int, bytes]]:
