@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test lint unit bench golden clean browser
+.PHONY: demo test lint unit bench fuzz golden clean browser
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -38,6 +38,10 @@ test: lint unit
 
 bench: $(STAMP)
 	$(BIN)/python -m bench.run
+
+# The long run of the check fuzzer and builds of what it accepts (also part of `make bench`).
+fuzz: $(STAMP)
+	$(BIN)/python -m bench.bench_fuzz --checks 20000 --builds 60
 
 golden: $(STAMP)
 	MISSIONC_UPDATE_GOLDEN=1 $(BIN)/python -m pytest -q tests/golden
