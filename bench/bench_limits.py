@@ -3,7 +3,7 @@ and how long it takes to refuse those beyond (the limits are in `missionc/syntax
 
 Each case is a mission text just within a limit (it checks, or ends in the diagnostics a real
 mistake would give) or far beyond it (an alias bomb, a file nested thousands deep, a spacing
-of a micrometre: it ends in MC107, MC108 or MC221). Writes bench/results/limits.json and
+of a micrometre: it ends in MC107, MC108 or MC240). Writes bench/results/limits.json and
 limits.md: the seconds and peak memory of each check, in this process, best of 3.
 """
 

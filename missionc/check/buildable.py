@@ -6,10 +6,10 @@ values that would make resolution itself slow or meaningless), or the resolved M
 (`after_resolve`: values the solvers and the export cannot use). Output: diagnostics, each
 at the offending value:
 
-- MC221 more drones, towers, targets, obstacles or events than `limits` allows, counted
+- MC240 more drones, towers, targets, obstacles or events than `limits` allows, counted
   before a power line is generated (`line_problems`, from its spans, spacing and piece);
 - MC217 a negative clearance or a wire piece that is not positive;
-- MC222 a drone named like a folder of the build folder (its files would mix with them);
+- MC241 a drone named like a folder of the build folder (its files would mix with them);
 - MC207 a capacity beyond `limits.MAX_CAPACITY`;
 - MC214 a motion or sample period too short, or more samples than the verifier can hold;
 - MC503 a path tolerance finer than the mission files can be written;
@@ -57,9 +57,9 @@ def _at(data: dict[str, Any], path: Path) -> Any:
 
 
 def too_many(what: str, count: int, limit: int, span: Any) -> Diagnostic:
-    """MC221: `count` objects of a kind where at most `limit` are allowed."""
+    """MC240: `count` objects of a kind where at most `limit` are allowed."""
     return Diagnostic(
-        "MC221",
+        "MC240",
         f"the mission has {count:,} {what}, more than the {limit:,} missionc builds",
         span,
         "split the work into several missions (one per day, per crew or per section of line)",
@@ -82,7 +82,7 @@ def _drones(data: dict[str, Any], smap: SourceMap) -> list[Diagnostic]:
         if d["name"] in BUILD_FOLDERS:
             out.append(
                 Diagnostic(
-                    "MC222",
+                    "MC241",
                     f"a drone may not be named `{d['name']}`: the build folder has a folder "
                     "of that name, and each drone's mission files go in a folder named after it",
                     smap.span((*p, "name")),
@@ -230,7 +230,7 @@ def _line_negative(spec: powerline.LineSpec, smap: SourceMap) -> list[Diagnostic
 def line_problems(
     spec: powerline.LineSpec, smap: SourceMap, given: tuple[int, int] = (0, 0)
 ) -> list[Diagnostic]:
-    """MC217 for a clearance or wire piece the generator cannot use, MC221 when the line
+    """MC217 for a clearance or wire piece the generator cannot use, MC240 when the line
     would make more targets, obstacles or wire points than `limits` allows together with the
     `given` (targets, obstacles) the file lists; counted before anything is generated."""
     out = _line_negative(spec, smap)
@@ -261,7 +261,7 @@ def line_problems(
             amount = f"{count + extra:,.0f}" if math.isfinite(count) else "unboundedly many"
             out.append(
                 Diagnostic(
-                    "MC221",
+                    "MC240",
                     f"the power line ({length:,.0f} m of line, {wires} wire(s), spacing "
                     f"{spec.spacing:g} m) makes {amount} {what}, more than the {cap:,} "
                     "missionc builds",

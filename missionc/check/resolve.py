@@ -442,7 +442,7 @@ def _wires(c: _Ctx, d: dict[str, Any]) -> list[powerline.WireSpec]:
 def _powerline(
     c: _Ctx, d: dict[str, Any], declare: Callable[[str, Path], bool], given: tuple[int, int]
 ) -> powerline.GeneratedLine | None:
-    """The targets and obstacles of a `powerline` section (MC217, MC218; MC217 and MC221
+    """The targets and obstacles of a `powerline` section (MC217, MC218; MC217 and MC240
     from `buildable.line_problems` before anything is generated, with the `given` numbers
     of targets and obstacles the file lists), or None."""
     base: Path = ("powerline",)

@@ -7,7 +7,7 @@ every input ends in a Mission or in diagnostics within seconds and bounded memor
 Every limit sits well above what a real mission uses (a contractor's day: one line of up to
 about 100 km, a fleet of a few drones) and well below what would make `check` or `build`
 slow or fail. A limit is a diagnostic with its code and a hint, never a crash:
-MC107 (the file), MC108 (a formula), MC103 (a number), MC221 (how many objects).
+MC107 (the file), MC108 (a formula), MC103 (a number), MC240 (how many objects).
 """
 
 from __future__ import annotations

@@ -253,10 +253,10 @@ def test_a_wire_piece_that_is_not_positive_is_mc217() -> None:
 
 
 @pytest.mark.parametrize("spacing", ["1e-12", "0.001", "5e-324"])
-def test_a_tiny_spacing_is_mc221_before_anything_is_generated(spacing: str) -> None:
+def test_a_tiny_spacing_is_mc240_before_anything_is_generated(spacing: str) -> None:
     text = with_line(spacing=spacing)
     found = errors(text)
-    assert found and all(code == "MC221" for code, *_ in found)
+    assert found and all(code == "MC240" for code, *_ in found)
     assert found[0][1] == text[: text.index(f"spacing: {spacing}")].count("\n") + 1
 
 
@@ -326,11 +326,11 @@ def test_the_name_pattern_is_one_and_matched_whole() -> None:
     assert codes(replaced("name: d2,", "name: " + "d" * 64 + ",")) == []
 
 
-def test_a_drone_named_like_a_folder_of_the_build_is_mc222() -> None:
-    assert codes(replaced("name: d2,", "name: pictures,")) == ["MC222"]
+def test_a_drone_named_like_a_folder_of_the_build_is_mc241() -> None:
+    assert codes(replaced("name: d2,", "name: pictures,")) == ["MC241"]
 
 
-def test_too_many_drones_is_mc221_at_the_drones() -> None:
+def test_too_many_drones_is_mc240_at_the_drones() -> None:
     drones = "".join(
         f"  - {{name: d{i}, start: rs1, capacity: 2, max_velocity: 2, max_acceleration: 1}}\n"
         for i in range(2000)
@@ -339,7 +339,7 @@ def test_too_many_drones_is_mc221_at_the_drones() -> None:
         SMALL.split("drones:\n")[0] + "drones:\n" + drones + "timing:" + SMALL.split("timing:")[1]
     )
     [(code, line, _, message)] = errors(text)
-    assert code == "MC221" and "2,000 drones" in message
+    assert code == "MC240" and "2,000 drones" in message
     assert line == text[: text.index("drones:")].count("\n") + 1
 
 
