@@ -2,7 +2,8 @@
 
     python -m bench.bench_fuzz --checks 20000 --builds 60   (`make bench` runs the defaults)
 
-Checks: mutations of every fixture (`fuzz_cases.mutated`), each loaded in this process with
+Checks: mutations of every fixture (`fuzz_cases.mutated`) and of the surveyed line's tower
+CSV (`fuzz_cases.mutated_csv`), each loaded in this process with
 `fuzz_cases.check_outcome` (a traceback or a hang over `HANG_SECONDS` is recorded, not fatal).
 Builds: mutations of the numbers and names of the small mission that `check` accepts, each
 built by `missionc build` in a process of its own (exit 2 is a traceback, a build over
@@ -27,7 +28,18 @@ from pathlib import Path
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from bench.fuzz_cases import ROOT, SMALL, TOKENS, Hang, check_outcome, mutate_number, mutated
+from bench.fuzz_cases import (
+    GEO,
+    GEO_CSV,
+    ROOT,
+    SMALL,
+    TOKENS,
+    Hang,
+    check_outcome,
+    mutate_number,
+    mutated,
+    mutated_csv,
+)
 
 RESULTS = ROOT / "bench" / "results"
 BUILD_HANG_SECONDS = 600.0
@@ -50,6 +62,9 @@ def _fail(t: Tally, kind: str, text: str, detail: str) -> None:
 
 
 def run_checks(n: int, t: Tally) -> None:
+    mission = mutated().map(lambda m: (m, None))
+    csv = mutated_csv().map(lambda f: (GEO, f))
+
     @settings(
         max_examples=n,
         deadline=None,
@@ -57,16 +72,21 @@ def run_checks(n: int, t: Tally) -> None:
         phases=[Phase.generate],
         suppress_health_check=list(HealthCheck),
     )
-    @given(mutated())
-    def one(text: str) -> None:
+    @given(st.one_of(mission, mission, mission, csv))  # a case in four: the CSV mutated
+    def one(case: tuple[str, dict[str, bytes] | None]) -> None:
+        text, files = case
+        shown = (
+            text if files is None else "tower CSV:\n" + files[GEO_CSV].decode("utf-8", "replace")
+        )
         t.counts["inputs"] += 1
+        t.counts["tower CSV mutated"] += files is not None
         try:
-            o = check_outcome(text)
+            o = check_outcome(text, files)
         except Hang:
-            _fail(t, "hangs", text, "over the hang threshold")
+            _fail(t, "hangs", shown, "over the hang threshold")
             return
         except Exception:
-            _fail(t, "tracebacks", text, traceback.format_exc())
+            _fail(t, "tracebacks", shown, traceback.format_exc())
             return
         t.slowest = max(t.slowest, o.seconds)
         t.counts["missions" if o.mission else "diagnostics"] += 1

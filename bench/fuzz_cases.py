@@ -2,12 +2,15 @@
 (tests/foundation/test_check_fuzz.py, a few hundred cases) and `make fuzz`
 (`bench_fuzz.py`, thousands of cases and builds of what `check` accepts).
 
-A case is a fixture (valid or broken) with a few mutations: runs deleted, tokens inserted
-(extreme numbers, YAML syntax, anchors and aliases, tags, deep brackets, formula pieces,
-long strings, odd characters), words replaced, lines duplicated, swapped, indented, numbers
-scaled, negated or zeroed. Its outcome must be a Mission, or diagnostics each with a code
-that has an explain page and a location (file, line, column), within `HANG_SECONDS`; any
-other exception is a traceback, a longer run a hang.
+A case is a fixture (valid or broken) with a few mutations, loaded with the fixtures' tower
+CSVs beside it (`CSVS`), or the surveyed line with its tower CSV mutated (`mutated_csv`).
+Mutations: runs deleted, tokens inserted (extreme numbers, YAML and CSV syntax, anchors and
+aliases, tags, deep brackets, formula pieces, long strings, odd characters), words replaced,
+lines duplicated, swapped, indented, numbers scaled, negated or zeroed.
+
+Its outcome must be a Mission, or diagnostics each with a code that has an explain page and a
+location (file, line, column), within `HANG_SECONDS`; any other exception is a traceback, a
+longer run a hang.
 """
 
 from __future__ import annotations
@@ -20,9 +23,11 @@ from pathlib import Path
 
 from hypothesis import strategies as st
 
-from missionc.check.mission_file import load_mission_text
-from missionc.diagnostics import MissionError, explain, render_human
+from missionc.check.inputs import Inputs
+from missionc.check.mission_file import load_inputs
+from missionc.diagnostics import Diagnostic, MissionError, explain, render_human
 from missionc.ir.mission import Mission
+from missionc.ir.span import Span
 
 ROOT = Path(__file__).resolve().parents[1]
 SEEDS = {
@@ -36,6 +41,15 @@ SEEDS = {
     )
 }
 SMALL = SEEDS["tests/build/data/small.yaml"]
+GEO = SEEDS["fixtures/line_geo.yaml"]
+CSVS = {
+    p.name: p.read_bytes()
+    for p in sorted(
+        [*(ROOT / "fixtures").glob("*.csv"), *(ROOT / "fixtures" / "invalid").glob("*.csv")]
+    )
+}
+"""The tower CSVs the fixtures name, by name: beside every case."""
+GEO_CSV = "line_geo_towers.csv"
 
 HANG_SECONDS = 5.0
 """A check that takes longer is a hang (every check here takes well under a second)."""
@@ -168,6 +182,22 @@ def mutate_number(text: str, data: st.DataObject) -> str:
 
 
 MUTATIONS = (_delete, _insert, _replace_word, _lines, mutate_number)
+CSV_TOKENS = [",", ";", "\t", '"', "\n", "#", "\ufeff", "1e999", "nan", "-91", "181", "'", "m"]
+
+
+@st.composite
+def mutated_csv(draw: st.DrawFn) -> dict[str, bytes]:
+    """The surveyed line's tower CSV with one to four mutations (CSV syntax among the
+    tokens), with the other CSVs."""
+    data = draw(st.data())
+    text = CSVS[GEO_CSV].decode("utf-8")
+    for _ in range(draw(st.integers(1, 4))):
+        if draw(st.booleans()):
+            pos = draw(st.integers(0, len(text)))
+            text = text[:pos] + draw(st.sampled_from(CSV_TOKENS)) + text[pos:]
+        else:
+            text = draw(st.sampled_from(MUTATIONS))(text, data)
+    return {**CSVS, GEO_CSV: text.encode("utf-8", errors="surrogatepass")}
 
 
 @st.composite
@@ -202,17 +232,38 @@ class Outcome:
     seconds: float
 
 
-def check_outcome(text: str) -> Outcome:
-    """Load `text`: its Mission or its diagnostics (each asserted to carry a known code and a
-    location, and to render). Raises Hang after `HANG_SECONDS`; any other exception than
-    MissionError (a traceback) propagates."""
+class TextInputs(Inputs):
+    """The inputs of a case: the mission text as `fuzz.yaml` and the files beside it."""
+
+    def __init__(self, text: str, files: dict[str, bytes]) -> None:
+        super().__init__()
+        self.given = {"fuzz.yaml": text.encode("utf-8", errors="surrogatepass"), **files}
+
+    @property
+    def mission_rel(self) -> str:
+        return "fuzz.yaml"
+
+    def where(self, rel: str) -> str:
+        return rel
+
+    def _read(self, rel: str, span: Span | None, unreadable: str) -> bytes:
+        if rel not in self.given:
+            raise MissionError([Diagnostic(unreadable, f"no file `{rel}`", span, "a case")])
+        return self.given[rel]
+
+
+def check_outcome(text: str, files: dict[str, bytes] | None = None) -> Outcome:
+    """Load `text` with `files` beside it (the fixtures' CSVs by default): its Mission or its
+    diagnostics (each asserted to carry a known code and a location, and to render). Raises
+    Hang after `HANG_SECONDS`; any other exception than MissionError (a traceback)
+    propagates."""
     old = signal.signal(signal.SIGALRM, _alarm)
     # again every 0.1 s after the first: an alarm that lands where it is ignored (in a
     # garbage collector's callback) is followed by the next
     signal.setitimer(signal.ITIMER_REAL, HANG_SECONDS, 0.1)
     start = time.perf_counter()
     try:
-        mission = load_mission_text(text, "fuzz.yaml")
+        mission = load_inputs(TextInputs(text, CSVS if files is None else files))
         return Outcome(mission, (), _in_time(start))
     except MissionError as exc:
         seconds = _in_time(start)

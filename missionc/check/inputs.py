@@ -59,17 +59,19 @@ class Inputs(ABC):
         """How diagnostics name the input `rel` (relative to the mission file's folder)."""
 
     @abstractmethod
-    def _read(self, rel: str, span: Span | None) -> bytes:
+    def _read(self, rel: str, span: Span | None, unreadable: str) -> bytes:
         """The bytes of input `rel`, or MissionError."""
 
-    def read(self, rel: str, span: Span | None = None) -> bytes:
+    def read(self, rel: str, span: Span | None = None, unreadable: str = "MC105") -> bytes:
         """The bytes of input `rel` (relative to the mission file's folder); `span` is where
-        the mission names it. Each file is read once: a second read gives the same bytes."""
+        the mission names it, `unreadable` the code when it cannot be read (MC105 for the
+        mission file, MC231 for a tower CSV). Each file is read once: a second read gives
+        the same bytes."""
         key = posixpath.normpath(rel)
         for f in self.files:
             if f.path == key:
                 return f.data
-        data = self._read(key, span)
+        data = self._read(key, span, unreadable)
         self.files.append(InputFile(key, data))
         return data
 
@@ -105,7 +107,7 @@ class FileInputs(Inputs):
     def where(self, rel: str) -> str:
         return str(self.path) if rel == self.path.name else str(self.base / rel)
 
-    def _read(self, rel: str, span: Span | None) -> bytes:
+    def _read(self, rel: str, span: Span | None, unreadable: str) -> bytes:
         where = self.where(rel)
         at = span or Span(where, 1, 1)
         try:
@@ -118,11 +120,11 @@ class FileInputs(Inputs):
                 at,
                 f"input files are at most {limits.MAX_FILE_BYTES:,} bytes"
                 if too_big
-                else "give the path of a mission file (a regular file)",
-                "MC107" if too_big else "MC105",
+                else "give the path of a regular file",
+                "MC107" if too_big else unreadable,
             )
         except OSError as exc:
-            _unreadable(where, exc.strerror or str(exc), at, "check the path")
+            _unreadable(where, exc.strerror or str(exc), at, "check the path", unreadable)
 
     def stored_root(self) -> str:
         """The folder under `source/` that stands for the mission file's folder: deep
@@ -187,7 +189,7 @@ class StoredInputs(Inputs):
             ]
         )
 
-    def _read(self, rel: str, span: Span | None) -> bytes:
+    def _read(self, rel: str, span: Span | None, unreadable: str) -> bytes:
         path = inside(posixpath.join(self.base, rel))
         if path is None or not path.startswith(SOURCE_DIR + "/"):
             self._fail(f"the input `{rel}` of the build in `{self.folder}` is not in its source/")

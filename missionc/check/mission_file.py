@@ -1,18 +1,22 @@
 """Loading a mission file: bytes → YAML with positions → schema → resolved Mission IR.
 
 Input: a path (or text and a display name, or the `Inputs` to read it from). Output: a
-`Mission`; or a `MissionError` whose diagnostics (MC1xx for syntax and shape, MC2xx for
-meaning) point at file:line:col, at most `limits.MAX_DIAGNOSTICS` of them (a note counts the
-rest), and whose `sources` hold the text of the file, the only text diagnostics may quote.
+`Mission` (and with `load_mission_files`, every file read for it: the mission file and a
+tower CSV it names, which the build copies into its folder); or a `MissionError` whose
+diagnostics (MC1xx for syntax and shape, MC2xx for meaning) point at file:line:col in the
+mission file or the CSV, at most `limits.MAX_DIAGNOSTICS` of them (a note counts the rest),
+and whose `sources` hold the text of those files, the only text diagnostics may quote.
 """
 
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 from missionc.check import buildable
-from missionc.check.inputs import FileInputs, Inputs, decode
+from missionc.check.inputs import FileInputs, Inputs, StoredSource, decode, source_files
 from missionc.check.resolve import resolve
 from missionc.diagnostics import Diagnostic, DiagnosticSink, MissionError, Severity
 from missionc.ir.mission import Mission
@@ -116,7 +120,18 @@ def load_mission_text(
     try:
         return _load(text, file, sha256, inputs)
     except MissionError as exc:
-        raise MissionError(_capped(exc.diagnostics, file), {file: text}) from None
+        raise MissionError(_capped(exc.diagnostics, file), _sources(text, file, inputs)) from None
+
+
+def _sources(text: str, file: str, inputs: Inputs | None) -> dict[str, str]:
+    """The texts diagnostics may quote: the mission file's and those of the files it names
+    that were read (a tower CSV), under the names their spans use."""
+    out = {file: text}
+    if inputs is not None:
+        for f in inputs.files:
+            if f.path != inputs.mission_rel:
+                out[inputs.where(f.path)] = f.data.decode("utf-8", errors="replace")
+    return out
 
 
 def load_inputs(inputs: Inputs) -> Mission:
@@ -126,12 +141,25 @@ def load_inputs(inputs: Inputs) -> Mission:
     return load_mission_text(text, inputs.mission_name, hashlib.sha256(raw).hexdigest(), inputs)
 
 
-def load_mission_files(path: str | Path) -> tuple[Mission, FileInputs]:
-    """Load and check the mission file at `path`; also the files it was loaded from."""
+@dataclass(frozen=True)
+class LoadedMission:
+    """A mission and every file the loader read for it: `files`, the mission file and the
+    files it names (a tower CSV) by path relative to the mission file's folder, with their
+    bytes; `stored`, their copy for the build folder's source/."""
+
+    mission: Mission
+    files: Mapping[str, bytes]
+    stored: StoredSource
+
+
+def load_mission_files(path: str | Path) -> LoadedMission:
+    """Load and check the mission file at `path`, and keep every file read for it."""
     inputs = FileInputs(path)
-    return load_inputs(inputs), inputs
+    mission = load_inputs(inputs)
+    files = {f.path: f.data for f in inputs.files}
+    return LoadedMission(mission, files, source_files(inputs))
 
 
 def load_mission(path: str | Path) -> Mission:
-    """Load and check the mission file at `path`."""
-    return load_mission_files(path)[0]
+    """Load and check the mission file at `path` (and the files it names)."""
+    return load_mission_files(path).mission

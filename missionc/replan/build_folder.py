@@ -156,6 +156,15 @@ def _source_mission(folder: Path, manifest: dict[str, Any]) -> Mission:
             f"`{folder / source['mission']}` is not the mission file the manifest records",
             _BUILD,
         )
+    inputs = manifest.get("mission", {}).get("inputs")
+    if inputs is not None and inputs != [
+        {"path": i.path, "sha256": i.sha256} for i in mission.inputs
+    ]:
+        raise _fail(
+            f"a file the mission file `{source['mission']}` names (a tower CSV) is not the one "
+            "the manifest records",
+            "build again before replanning",
+        )
     return mission
 
 

@@ -123,7 +123,14 @@ def _cut(text: str, width: int = 24) -> str:
     return text if len(text) <= width else f"{text[: width - 1]}… ({len(text)} characters)"
 
 
+_TIMESTAMP = "tag:yaml.org,2002:timestamp"
+
+
 def _scalar(node: yaml.ScalarNode) -> Any:
+    """A scalar's value; a YAML timestamp stays its text (`timing.start` is checked and read
+    by the checker, with its UTC offset)."""
+    if node.tag == _TIMESTAMP:
+        return node.value
     return _SCALAR_LOADER.construct_object(node, deep=True)
 
 

@@ -255,3 +255,83 @@ def test_drone_names_that_are_no_solver_names_build(tmp_path: Path) -> None:
     mission.write_text(SMALL.read_text().replace("d2", "d__2"))
     r = run_cli("build", str(mission), "-o", str(tmp_path / "out"))
     assert r.returncode == 0, r.stderr
+
+
+SMALL_GEO = ROOT / "tests" / "build" / "data" / "small_geo.yaml"
+"""The small mission with its towers in a CSV beside it (survey/towers.csv)."""
+
+
+@pytest.fixture(scope="module")
+def geo_build(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The small surveyed mission built from a copy of it and its CSV, then both deleted and
+    the build folder moved."""
+    work = tmp_path_factory.mktemp("geo")
+    mission = work / "missions" / "small_geo.yaml"
+    (mission.parent / "survey").mkdir(parents=True)
+    shutil.copy(SMALL_GEO, mission)
+    shutil.copy(SMALL_GEO.parent / "survey" / "towers.csv", mission.parent / "survey")
+    api.build(mission, work / "out")
+    shutil.rmtree(work / "missions")
+    (work / "out").rename(work / "elsewhere")
+    return work / "elsewhere" / "small_geo"
+
+
+def test_the_build_copies_its_tower_csv_into_source(geo_build: Path) -> None:
+    manifest = json.loads((geo_build / "manifest.json").read_bytes())
+    csv = (SMALL_GEO.parent / "survey" / "towers.csv").read_bytes()
+    assert manifest["source"] == {
+        "mission": "source/small_geo.yaml",
+        "files": ["source/small_geo.yaml", "source/survey/towers.csv"],
+    }
+    assert (geo_build / "source" / "survey" / "towers.csv").read_bytes() == csv
+    sha = hashlib.sha256(csv).hexdigest()
+    assert manifest["artefacts"]["source/survey/towers.csv"] == sha
+    assert manifest["mission"]["inputs"] == [{"path": "survey/towers.csv", "sha256": sha}]
+    for name in ("manifest.json", "build_results.json", "runsheet.md", "report.html"):
+        assert str(geo_build.parent.parent) not in (geo_build / name).read_text(), name
+
+
+def test_a_moved_build_with_a_tower_csv_replans(geo_build: Path, tmp_path: Path) -> None:
+    copy = _copy(geo_build, tmp_path)
+    [(folder, summary)] = api.replan(copy, ["d1 fails at 10"])
+    assert "verified" in summary and (folder / "manifest.json").is_file()
+
+
+def _rehash(copy: Path, manifest: dict[str, object]) -> None:
+    """Make the manifest agree with the source/ copy as it is now (a thorough tampering)."""
+    artefacts = manifest["artefacts"]
+    assert isinstance(artefacts, dict)
+    for rel in list(artefacts):
+        path = copy / rel
+        if rel.startswith("source/") and path.is_file() and not path.is_symlink():
+            artefacts[rel] = hashlib.sha256(path.read_bytes()).hexdigest()
+    mission = manifest["mission"]
+    assert isinstance(mission, dict)
+    mission["source_sha256"] = artefacts["source/small_geo.yaml"]
+    (copy / "manifest.json").write_text(json.dumps(manifest))
+
+
+@pytest.mark.parametrize("tamper", ["csv changed", "csv a symlink", "csv outside", "csv absolute"])
+def test_a_tower_csv_is_read_from_source_only(geo_build: Path, tmp_path: Path, tamper: str) -> None:
+    """Whatever the folder says, the CSV is read from its source/, as hashed, or not at all:
+    a tampered mission copy naming a file outside (with every hash made to agree) is MC606
+    and nothing of that file is printed."""
+    copy = _copy(geo_build, tmp_path)
+    secret = tmp_path / "secret.csv"
+    secret.write_text(f"name,lat,lon,ground,height\n{SECRET},50.0,4.0,10,9\n")
+    manifest = json.loads((copy / "manifest.json").read_bytes())
+    stored = copy / "source" / "survey" / "towers.csv"
+    mission = copy / "source" / "small_geo.yaml"
+    if tamper == "csv changed":
+        stored.write_text(stored.read_text().replace("tb,", f"{SECRET},"))
+    elif tamper == "csv a symlink":
+        stored.unlink()
+        stored.symlink_to(secret)
+        _rehash(copy, manifest)
+    else:
+        ref = "../../secret.csv" if tamper == "csv outside" else str(secret)
+        mission.write_text(mission.read_text().replace("survey/towers.csv", ref))
+        _rehash(copy, manifest)
+    code, out = _cli_in_process("replan", str(copy), "--event", "d1 fails at 10")
+    assert code == 1 and ("MC606" in out or "MC231" in out), out
+    assert SECRET not in out

@@ -7,7 +7,7 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from bench.fuzz_cases import SEEDS, check_outcome, mutated
+from bench.fuzz_cases import GEO, SEEDS, check_outcome, mutated, mutated_csv
 
 SETTINGS = settings(
     max_examples=250,
@@ -34,3 +34,11 @@ def test_every_seed_checks_or_gives_located_diagnostics() -> None:
     outcomes = {name: check_outcome(text) for name, text in SEEDS.items()}
     assert all(o.mission is not None for n, o in outcomes.items() if "invalid" not in n)
     assert all(o.codes for n, o in outcomes.items() if "invalid" in n)
+
+
+@settings(SETTINGS, max_examples=80)
+@given(mutated_csv())
+def test_mutations_of_the_tower_csv_end_in_a_mission_or_located_diagnostics(
+    files: dict[str, bytes],
+) -> None:
+    check_outcome(GEO, files)
