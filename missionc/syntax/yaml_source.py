@@ -69,9 +69,29 @@ def _too_big(file: str, mark: Any, message: str, hint: str) -> MissionError:
     return MissionError([Diagnostic("MC107", message, Span(file, line, col), hint)])
 
 
+_DEPTH_HINT = (
+    "a mission file nests a few levels deep: look for unclosed brackets or an alias that "
+    "names a whole section"
+)
+
+
 def _bound_structure(text: str, file: str) -> None:
     """MC107 when the document nests deeper than `MAX_YAML_DEPTH` or holds more than
     `MAX_YAML_NODES` nodes with its aliases expanded; one pass over the events."""
+    try:
+        _bound_events(text, file)
+    except yaml.MarkedYAMLError as exc:
+        if "nesting depth" not in str(exc.problem):  # libyaml's own bound, scanning ahead
+            raise
+        raise _too_big(
+            file,
+            exc.problem_mark,
+            f"the file nests lists and mappings more than {limits.MAX_YAML_DEPTH} deep",
+            _DEPTH_HINT,
+        ) from None
+
+
+def _bound_events(text: str, file: str) -> None:
     count = 0
     stack: list[list[Any]] = []  # per open collection: [count at start, anchor, reach, depth]
     sizes: dict[str, tuple[int, int]] = {}  # per anchor: (nodes, levels) of what it names
@@ -106,8 +126,7 @@ def _bound_structure(text: str, file: str) -> None:
                 ev.start_mark,
                 f"the file nests lists and mappings more than {limits.MAX_YAML_DEPTH} deep "
                 "(aliases expanded)",
-                "a mission file nests a few levels deep: look for unclosed brackets or an "
-                "alias that names a whole section",
+                _DEPTH_HINT,
             )
         if count > limits.MAX_YAML_NODES:
             raise _too_big(

@@ -116,6 +116,12 @@ def test_nesting_deeper_than_the_limit_is_mc107_where_it_passes_it() -> None:
     assert code == "MC107" and line == SMALL.count("\n") + 1 and col == len("description: ") + depth
 
 
+def test_nesting_beyond_the_yaml_parser_s_own_bound_is_mc107() -> None:
+    """libyaml scans a flow collection ahead and stops at 1,000 levels itself."""
+    [(code, *_)] = errors(with_section("description: " + "[" * 100_000 + "]" * 100_000 + "\n"))
+    assert code == "MC107"
+
+
 def test_an_alias_bomb_is_mc107_without_expanding_it() -> None:
     bomb = "x:\n  a0: &a0 [x, x, x, x, x, x, x, x, x]\n"
     for i in range(1, 10):
