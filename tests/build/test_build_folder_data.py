@@ -335,3 +335,13 @@ def test_a_tower_csv_is_read_from_source_only(geo_build: Path, tmp_path: Path, t
     code, out = _cli_in_process("replan", str(copy), "--event", "d1 fails at 10")
     assert code == 1 and ("MC606" in out or "MC231" in out), out
     assert SECRET not in out
+
+
+def test_check_of_a_build_with_a_tower_csv_is_up_to_date_until_its_copy_changes(
+    tmp_path: Path,
+) -> None:
+    api.build(SMALL_GEO, tmp_path)
+    assert api.build(SMALL_GEO, tmp_path, check_only=True).stale == ()
+    (tmp_path / "small_geo" / "source" / "survey" / "towers.csv").write_text("name\n")
+    stale = api.build(SMALL_GEO, tmp_path, check_only=True).stale
+    assert stale == ("changed  source/survey/towers.csv",), stale
