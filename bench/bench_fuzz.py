@@ -72,7 +72,7 @@ def run_checks(n: int, t: Tally) -> None:
         phases=[Phase.generate],
         suppress_health_check=list(HealthCheck),
     )
-    @given(st.one_of(mission, mission, mission, csv))  # a case in four: the CSV mutated
+    @given(st.integers(0, 3).flatmap(lambda k: csv if k == 0 else mission))  # CSV: one in 4
     def one(case: tuple[str, dict[str, bytes] | None]) -> None:
         text, files = case
         shown = (

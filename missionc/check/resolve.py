@@ -780,13 +780,25 @@ def _drone_limits(c: _Ctx, d: dict[str, Any], p: Path) -> tuple[bool, Vec3, Vec3
         ok = False
     v_max = c.vec(d["max_velocity"], Dim.SPEED, (*p, "max_velocity"))
     a_max = c.vec(d["max_acceleration"], Dim.ACCEL, (*p, "max_acceleration"))
-    for field, vec in (("max_velocity", v_max), ("max_acceleration", a_max)):
+    for field, vec, dim in (
+        ("max_velocity", v_max, Dim.SPEED),
+        ("max_acceleration", a_max, Dim.ACCEL),
+    ):
+        least, unit = limits.MIN_DYNAMIC[dim]
         if min(vec) <= 0:
             c.sink.error(
                 "MC219",
                 f"drone `{d['name']}`: `{field}` must be positive on every axis",
                 c.span((*p, field)),
                 hint="a zero limit forbids motion on that axis",
+            )
+            ok = False
+        elif min(vec) < least:
+            c.sink.error(
+                "MC219",
+                f"drone `{d['name']}`: `{field}` {min(vec):g} is below {least:g} {unit}",
+                c.span((*p, field)),
+                hint=f"limits are SI per axis; a multirotor flies at least {least:g} {unit}",
             )
             ok = False
     return ok, v_max, a_max

@@ -89,6 +89,14 @@ MAX_CAPACITY = 1000
 """Diverters per sortie. A drone carries a few; the assignment's payload rows use it as a
 coefficient, where 10^400 is not a number."""
 
+MIN_DYNAMIC: dict[Dim, tuple[float, str]] = {
+    Dim.SPEED: (0.01, "m/s (1 cm/s)"),
+    Dim.ACCEL: (0.01, "m/s² (1 cm/s²)"),
+}
+"""The smallest velocity and acceleration limit of a drone on an axis: a slower multirotor is
+a typing error, and the leg times of one (at 1e-300 m/s²) overflow the assignment's integer
+periods; at these bounds a leg across the largest frame is 10^10 periods, well inside."""
+
 MIN_PERIOD = 0.01
 """s: the shortest motion period. An autopilot cannot follow waypoints 10 ms apart."""
 

@@ -363,6 +363,8 @@ def test_too_many_drones_is_mc240_at_the_drones() -> None:
         ("safety:", "export: {path_tolerance: 0.001}\nsafety:", "MC503"),
         ("safety:", "export: {cruise_speed: -1}\nsafety:", "MC219"),
         ("safety:", "solver: {trajectory: {max_iter: 10000000000}}\nsafety:", "MC103"),
+        ("max_acceleration: 1}", "max_acceleration: 1e-300}", "MC219"),
+        ("max_velocity: 2,", "max_velocity: [2, 2, 0.001],", "MC219"),
     ],
     ids=[
         "sample 1e-300",
@@ -373,6 +375,8 @@ def test_too_many_drones_is_mc240_at_the_drones() -> None:
         "path tolerance below what files hold",
         "negative cruise speed",
         "max_iter beyond a C int",
+        "an acceleration of 1e-300 (its leg times overflowed the assignment)",
+        "a climb of 1 mm/s",
     ],
 )
 def test_values_build_would_reject_are_rejected_at_check(old: str, new: str, code: str) -> None:
