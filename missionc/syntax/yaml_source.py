@@ -221,6 +221,12 @@ def load_yaml(text: str, file: str) -> tuple[Any, SourceMap]:
         except (yaml.YAMLError, ValueError, OverflowError) as exc:
             sink.error("MC101", f"cannot read value {_cut(node.value)!r}: {exc}", _span(file, node))
             return None
+        except (LookupError, TypeError):  # PyYAML's constructors on a tag they cannot read
+            tag = node.tag.replace("tag:yaml.org,2002:", "!!")
+            sink.error(
+                "MC101", f"cannot read value {_cut(node.value)!r} as {tag}", _span(file, node)
+            )
+            return None
         if limits.beyond_float(value):
             sink.error(
                 "MC103",

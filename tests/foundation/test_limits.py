@@ -391,3 +391,9 @@ def test_the_nlp_is_named_from_drone_indices() -> None:
     m = outcome(replaced("name: d2,", "name: d__2,"))
     assert isinstance(m, Mission)
     assert solver_name(m, ("d1", "d__2")) == "nlp_0_1"
+
+
+@pytest.mark.parametrize("value", ["!!float", "!!int", "!!bool", "!!int _", "!!bool x", '!!int ""'])
+def test_a_tagged_value_yaml_cannot_construct_is_mc101(value: str) -> None:
+    """PyYAML's constructors raise IndexError, KeyError on these (found by `make fuzz`)."""
+    assert codes(SMALL.replace("mission: small", f"mission: {value}")) == ["MC101"]
