@@ -128,8 +128,12 @@ def run_builds(n: int, t: Tally, attempts: int) -> None:
             if check_outcome(text).mission is None:
                 t.counts["rejected by check"] += 1
                 return
+        except Hang:
+            _fail(t, "hangs", text, "check over the hang threshold")
+            return
         except Exception:
-            return  # counted by the check fuzzer
+            _fail(t, "tracebacks", text, traceback.format_exc())
+            return
         t.counts["inputs"] += 1
         case = work / f"case{t.counts['inputs']}"
         case.mkdir()
