@@ -51,12 +51,18 @@ safety: {{separation: 5 m, epsilon: 0.1 m}}
 
 
 def _drones(n: int) -> str:
+    """The small mission flown by `n` drones from an apron of pads 1.1 m apart (in rows of
+    ten, more than the separation)."""
     rows = "".join(
-        f"  - {{name: d{i}, start: rs1, capacity: 2, max_velocity: 2, max_acceleration: 1,"
-        f" pad: [{i * 0.04:.2f}, -13, 0.5]}}\n"
+        f"  - {{name: d{i}, start: apron, capacity: 2, max_velocity: 2, max_acceleration: 1,"
+        f" pad: [{-8.5 + 1.1 * (i % 10):.2f}, {-28.5 - 1.1 * (i // 10):.2f}, 0.5]}}\n"
         for i in range(n)
     )
+    low = -30 - 1.1 * (n // 10)
     head, tail = SMALL.split("drones:\n")
+    head = head.replace("min: [-10, -20, 0]", f"min: [-10, {low - 1:.1f}, 0]")
+    apron = f"  - {{name: apron, min: [-9, {low:.1f}, 0], max: [3, -27, 1]}}\n"
+    head = head.replace("stations:\n", "stations:\n" + apron)
     return head + "drones:\n" + rows + "timing:" + tail.split("timing:")[1]
 
 
@@ -72,12 +78,18 @@ def _formula(n: int) -> str:
     return SMALL + f'requirements:\n  - {{name: r, formula: "always[0, T] ({f})"}}\n'
 
 
+def _longest_formula() -> str:
+    """The longest and-chain within `limits.MAX_FORMULA_LENGTH` characters."""
+    n = (limits.MAX_FORMULA_LENGTH - len("always[0, T] ()") + 5) // len("z(d1) <= 13 and ")
+    return _formula(n)
+
+
 CASES: dict[str, Callable[[], str]] = {
     "the small mission": lambda: SMALL,
     "40-span line (1,120 targets)": lambda: _line(40),
     "350-span line (9,800 targets, 21,350 obstacles)": lambda: _line(350),
     "100 drones": lambda: _drones(limits.MAX_DRONES),
-    "formula of 3,990 characters": lambda: _formula(265),
+    "the longest formula (an and-chain of 249 atoms)": _longest_formula,
     f"{limits.MAX_YAML_NODES // 2 - 200:,} unknown keys": lambda: (
         SMALL + "".join(f"k{i}: 0\n" for i in range(limits.MAX_YAML_NODES // 2 - 200))
     ),
