@@ -4,8 +4,9 @@ Input: the bytes of the file `powerline.towers_csv` names and the path it is sho
 Output: one `CsvTower` per data row, in file order (the order along the line), each value
 with the span of its cell; or a `MissionError` (MC231 the file cannot be read as UTF-8 text,
 MC232 a header that lacks a column or has one the reader does not know, MC233 a cell that is
-not a value of its column, MC202 a tower named twice), every diagnostic pointing INTO the
-CSV at the line and column of the cell.
+not a value of its column or a tower name that is not printable text of at most 64
+characters, MC202 a tower named twice, MC240 more towers than `limits.MAX_TOWERS`), every
+diagnostic pointing INTO the CSV at the line and column of the cell.
 
 The format: a header row, then one row per tower; columns (any order, names case-blind):
 `name`, `lat` (or `latitude`), `lon` (or `lng`, `longitude`), `ground` (ground altitude above
@@ -25,6 +26,7 @@ from dataclasses import dataclass
 
 from missionc.diagnostics import Diagnostic, MissionError, did_you_mean
 from missionc.ir.span import Span
+from missionc.syntax import limits
 from missionc.syntax.units import Dim, to_si
 
 COLUMNS = {
@@ -38,8 +40,6 @@ COLUMNS = {
 }
 """Each column and the header names it may be given by."""
 REQUIRED = ("name", "lat", "lon", "ground", "height")
-MAX_ROWS = 100_000
-"""Towers per file: a line of 100 000 towers is far beyond any mission."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -211,6 +211,16 @@ def _row(
     name = cells[index["name"]][0].strip()
     if not name:
         diags.append(Diagnostic("MC233", "a tower needs a name", spans["name"], "name every tower"))
+    elif not _is_tower_name(name):
+        diags.append(
+            Diagnostic(
+                "MC233",
+                f"`{name[:80]!r}` is not a tower name",
+                spans["name"],
+                f"a tower name of the CSV is printable text of at most "
+                f"{limits.MAX_NAME_LENGTH} characters, such as `T101` or `T 101`",
+            )
+        )
     before = len(diags)
     values = {
         key: _value(key, cells[i][0], decimal_comma, spans[key], diags)
@@ -220,7 +230,7 @@ def _row(
     footprint = None
     if "footprint_along" in values or "footprint_across" in values:
         footprint = (values.get("footprint_along", 2.0), values.get("footprint_across", 2.0))
-    if len(diags) > before or not name:
+    if len(diags) > before or not _is_tower_name(name):
         return None
     return CsvTower(
         name,
@@ -232,6 +242,13 @@ def _row(
         Span(display, line, cells[0][1]),
         spans,
     )
+
+
+def _is_tower_name(name: str) -> bool:
+    """A name a GIS export gives a tower (`T 101`, `101`): printable, within the length of
+    every name (it labels the map, the log and the diagnostics; it is never a file's or a
+    solver's name)."""
+    return 0 < len(name) <= limits.MAX_NAME_LENGTH and name.isprintable()
 
 
 def read_towers_csv(data: bytes, display: str) -> tuple[CsvTower, ...]:
@@ -253,7 +270,7 @@ def read_towers_csv(data: bytes, display: str) -> tuple[CsvTower, ...]:
     diags: list[Diagnostic] = []
     towers: list[CsvTower] = []
     seen: dict[str, Span] = {}
-    for n, ln in lines[1 : MAX_ROWS + 1]:
+    for n, ln in lines[1 : limits.MAX_TOWERS + 1]:
         t = _row(_cells(ln, delimiter), index, n, display, delimiter != ",", diags)
         if t is None:
             continue
@@ -269,13 +286,14 @@ def read_towers_csv(data: bytes, display: str) -> tuple[CsvTower, ...]:
             continue
         seen[t.name] = t.cells["name"]
         towers.append(t)
-    if len(lines) - 1 > MAX_ROWS:
+    if len(lines) - 1 > limits.MAX_TOWERS:
         diags.append(
             Diagnostic(
-                "MC233",
-                f"the tower CSV has more than {MAX_ROWS} rows",
-                Span(display, lines[MAX_ROWS + 1][0], 1),
-                "split the line into missions of their own",
+                "MC240",
+                f"the tower CSV has {len(lines) - 1:,} towers, more than the "
+                f"{limits.MAX_TOWERS:,} missionc builds",
+                Span(display, lines[limits.MAX_TOWERS + 1][0], 1),
+                "split the line into missions of their own (one per section of line)",
             )
         )
     if diags:
