@@ -31,6 +31,7 @@ from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
 
 if TYPE_CHECKING:
+    from missionc.check.inputs import StoredSource
     from missionc.emit import Emission
 
 
@@ -59,6 +60,8 @@ class BuildContext:
 @dataclass(frozen=True)
 class BuildState:
     source: Path
+    stored: StoredSource | None = None
+    """The copy of the files the mission was loaded from, for the build folder's source/."""
     mission: Mission | None = None
     spec: Spec | None = None
     plan: Plan | None = None
@@ -74,9 +77,10 @@ def _need(value: Any, what: str) -> Any:
 
 
 def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.check.mission_file import load_mission
+    from missionc.check.mission_file import load_mission_files
 
-    mission = load_mission(s.source)
+    loaded = load_mission_files(s.source)
+    mission = loaded.mission
     o = ctx.options
     if o.assign_time_limit is not None or o.assign_gap is not None or o.formulation is not None:
         solver = dataclasses.replace(
@@ -88,7 +92,7 @@ def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
             formulation=o.formulation or mission.solver.formulation,
         )
         mission = dataclasses.replace(mission, solver=solver)
-    return dataclasses.replace(s, mission=mission)
+    return dataclasses.replace(s, mission=mission, stored=loaded.stored)
 
 
 def stage_lower(s: BuildState, ctx: BuildContext) -> BuildState:

@@ -309,6 +309,40 @@ def _pieces(spec: LineSpec, length: float, sag: float) -> int:
     return max(1, n)
 
 
+def _n_points(sg: SpanGeometry) -> int:
+    """How many points draw one wire of span `sg` (one every 5 m)."""
+    return max(2, math.ceil(sg.length / 5.0) + 1)
+
+
+@dataclass(frozen=True, slots=True)
+class LineSizes:
+    """How many objects `generate(spec)` makes, known before it makes them."""
+
+    targets: int
+    obstacles: int
+    wire_points: int
+
+
+def sizes(spec: LineSpec) -> LineSizes:
+    """The number of targets, obstacles and wire points of the line, from the spans, the
+    wires' attachments and sags, without generating anything."""
+    spans = _spans(spec)
+    axes = [tower_axis(spans, i) for i in range(len(spec.towers))]
+    every = spec.wires + spec.conductors
+    arms = sum(1 for t in spec.towers for w in every if abs(w.lateral) > t.footprint[1] / 2)
+    pieces = 0
+    for sg in spans:
+        ta, tb = spec.towers[sg.a], spec.towers[sg.b]
+        for w in every:
+            pa, pb = attachment(ta, axes[sg.a], w), attachment(tb, axes[sg.b], w)
+            pieces += _pieces(spec, math.dist(pa, pb), w.sag)
+    return LineSizes(
+        targets=len(spec.wires) * sum(sg.n_targets for sg in spans),
+        obstacles=len(spec.towers) + arms + pieces + sum(_has_ground(spec, sg) for sg in spans),
+        wire_points=len(every) * sum(_n_points(sg) for sg in spans),
+    )
+
+
 def _wire_obstacles(
     spec: LineSpec, sg: SpanGeometry, w: WireSpec, pa: Vec3, pb: Vec3
 ) -> list[Obstacle]:
@@ -335,16 +369,21 @@ def _wire_obstacles(
     return out
 
 
+def _has_ground(spec: LineSpec, sg: SpanGeometry) -> bool:
+    """Whether the ground under span `sg` stands above the workspace's floor."""
+    return max(spec.towers[sg.a].base[2], spec.towers[sg.b].base[2]) > spec.floor
+
+
 def _ground_obstacle(
     spec: LineSpec, sg: SpanGeometry, wires: tuple[WireSpec, ...]
 ) -> Obstacle | None:
     """The ground under a span where it stands above the workspace's floor: a slab whose
     top is the straight line between the towers' bases (level across the line), across
     the corridor under the wires, down below the floor; None where the floor covers it."""
+    if not _has_ground(spec, sg):
+        return None
     ta, tb = spec.towers[sg.a], spec.towers[sg.b]
     top = max(ta.base[2], tb.base[2])
-    if top <= spec.floor:
-        return None
     d = (tb.base[0] - ta.base[0], tb.base[1] - ta.base[1], tb.base[2] - ta.base[2])
     norm = math.sqrt(_dot(d, d))
     axes = _frame((d[0] / norm, d[1] / norm, d[2] / norm))
@@ -405,7 +444,7 @@ def generate(spec: LineSpec) -> GeneratedLine:
         ta, tb = towers[sg.a], towers[sg.b]
         for w in every:
             pa, pb = attachment(ta, axes[sg.a], w), attachment(tb, axes[sg.b], w)
-            n_pts = max(2, math.ceil(sg.length / 5.0) + 1)
+            n_pts = _n_points(sg)
             pts = tuple(wire_point(pa, pb, w.sag, i / (n_pts - 1)) for i in range(n_pts))
             wires.append(
                 Wire(

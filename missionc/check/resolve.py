@@ -10,11 +10,17 @@ from __future__ import annotations
 import hashlib
 import itertools
 import math
+import ntpath
+import posixpath
 from collections.abc import Callable
 from typing import Any
 
-from missionc.check import geographic, powerline
+import numpy as np
+
+from missionc.check import buildable, geographic, powerline
 from missionc.check.feasibility import feasibility
+from missionc.check.inputs import Inputs
+from missionc.check.overlaps import box_overlaps
 from missionc.check.towers_csv import CsvTower, read_towers_csv
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.events import BY_NAME, Event, Pool
@@ -49,23 +55,23 @@ from missionc.ir.mission import (
 from missionc.ir.mission import Export as ExportOptions
 from missionc.ir.solid import solids_overlap
 from missionc.ir.span import Span
+from missionc.syntax import limits
 from missionc.syntax.units import Dim, to_si
 from missionc.syntax.yaml_source import Path, SourceMap
 from missionc.vehicle.clock import divides, wall_start
-from missionc.vehicle.legtime import leg_time
+from missionc.vehicle.legtime import axis_time
 
 FormulaParser = Callable[[str, Callable[[int, int], Span], float], Formula]
-InputReader = Callable[[str], tuple[str, bytes]]
-"""Reads a file the mission file names (a tower CSV), by its path relative to the mission
-file's folder: (the path diagnostics show it under, its bytes); OSError when it cannot."""
 
 
 class _Ctx:
     """The checking context: the source map, the sink, and the names declared so far."""
 
-    def __init__(self, smap: SourceMap, sink: DiagnosticSink) -> None:
+    def __init__(self, smap: SourceMap, sink: DiagnosticSink, inputs: Inputs | None = None) -> None:
         self.smap = smap
         self.sink = sink
+        self.inputs = inputs
+        """Reads the files the mission names (relative to the mission file); None: none."""
         self.names: dict[str, Span] = {}
         self.broken: set[str] = set()
         """Stations defined with errors: no follow-up diagnostics about them."""
@@ -101,7 +107,7 @@ class _Ctx:
                 return 0.0
             return default
         try:
-            return to_si(value, dim)
+            si = to_si(value, dim)
         except ValueError as exc:
             self.sink.error(
                 "MC103",
@@ -110,6 +116,11 @@ class _Ctx:
                 hint='plain numbers are SI; strings may carry a unit, e.g. "2 min"',
             )
             return default if default is not None else 0.0
+        problem = limits.magnitude_problem(si, dim)
+        if problem:
+            self.sink.error("MC103", problem, self.span(path), hint="is a digit too many?")
+            return default if default is not None else 0.0
+        return si
 
     def vec(self, value: Any, dim: Dim, path: Path) -> Vec3:
         if not isinstance(value, list):
@@ -153,13 +164,15 @@ def resolve(
     sha256: str,
     parse_formula: FormulaParser | None = None,
     check_formula: Callable[..., list[Any]] | None = None,
-    read_input: InputReader | None = None,
+    *,
+    inputs: Inputs | None = None,
 ) -> Mission:
     """Build the Mission IR from schema-valid data; raise MissionError with MC2xx findings.
-    `read_input` reads the files the mission names (a tower CSV, MC231 when it cannot)."""
+    `inputs` reads the files the mission names (a tower CSV, paths relative to the mission
+    file; MC231 when it cannot)."""
     sink = DiagnosticSink()
-    c = _Ctx(smap, sink)
-    csv_towers, inputs = _tower_csv(c, data.get("powerline"), read_input)
+    c = _Ctx(smap, sink, inputs)
+    csv_towers, read = _tower_csv(c, data.get("powerline"))
     first = geographic.first_tower(c, data.get("powerline"), csv_towers)
     origin = geographic.default_origin(c, data, first) or Origin(0.0, 0.0, 0.0)
     c.origin = origin if not sink.has_errors else None
@@ -173,7 +186,8 @@ def resolve(
         # an automatic workspace's floor is the lowest of the towers' bases and these boxes'
         boxes = [s.box for s in stations] + [h.box for h in homes]
         floors = [b.lo[2] for b in boxes] if auto else [ws.lo[2]]
-        line = _powerline(c, data["powerline"], declare, csv_towers, floors, auto)
+        given = (len(targets), len(obstacles))
+        line = _powerline(c, data["powerline"], declare, given, csv_towers, floors, auto)
         if line is not None:
             targets.extend(line.targets)
             obstacles.extend(line.obstacles)
@@ -233,7 +247,7 @@ def resolve(
         powerline=line.powerline if line else None,
         description=str(data.get("description", "")),
         span=c.span(("mission",)),
-        inputs=inputs,
+        inputs=read,
     )
     sink.extend(feasibility(mission))
     sink.check()
@@ -245,10 +259,10 @@ def _workspace_box(c: _Ctx, data: dict[str, Any]) -> Box:
 
 
 def _tower_csv(
-    c: _Ctx, d: dict[str, Any] | None, read_input: InputReader | None
+    c: _Ctx, d: dict[str, Any] | None
 ) -> tuple[tuple[CsvTower, ...], tuple[InputFile, ...]]:
-    """The towers of `powerline.towers_csv` and the file read (MC231 when it cannot be;
-    MC102 when `towers` is given too, or neither)."""
+    """The towers of `powerline.towers_csv` and the file read (MC231 when it cannot be, or
+    is named by an absolute path; MC102 when `towers` is given too, or neither)."""
     if not d:
         return (), ()
     path: Path = ("powerline", "towers_csv")
@@ -270,24 +284,40 @@ def _tower_csv(
         )
         return (), ()
     ref = str(d["towers_csv"])
-    try:
-        if read_input is None:
-            raise OSError("no file can be read here")
-        display, raw = read_input(ref)
-    except OSError as exc:
-        c.sink.error(
-            "MC231",
-            f"cannot read the tower CSV `{ref}`: {exc.strerror or exc}",
-            c.span(path),
-            "the path is relative to the mission file's folder",
-        )
+    raw = _read_named(c, ref, path, "the tower CSV")
+    if raw is None:
         return (), ()
     try:
-        towers = read_towers_csv(raw, display)
+        towers = read_towers_csv(raw, c.inputs.where(ref) if c.inputs else ref)
     except MissionError as exc:
         c.sink.extend(exc.diagnostics)
         return (), ()
-    return towers, (InputFile(ref, hashlib.sha256(raw).hexdigest()),)
+    return towers, (InputFile(posixpath.normpath(ref), hashlib.sha256(raw).hexdigest()),)
+
+
+def _read_named(c: _Ctx, ref: str, path: Path, what: str) -> bytes | None:
+    """The bytes of the file `ref` the mission names at `path` (relative to the mission
+    file's folder), or None after MC231 (or the reader's MC107, MC606)."""
+    why = None
+    if c.inputs is None:
+        why = "no file can be read here"
+    elif posixpath.isabs(ref) or ntpath.isabs(ref) or "\\" in ref or "\x00" in ref:
+        why = "it is not a relative path"
+    if why is not None:
+        c.sink.error(
+            "MC231",
+            f"cannot read {what} `{ref[:200]}`: {why}",
+            c.span(path),
+            "give its path relative to the mission file's folder, with `/` between folders "
+            "(the build folder keeps a copy under source/)",
+        )
+        return None
+    assert c.inputs is not None
+    try:
+        return c.inputs.read(ref, c.span(path), unreadable="MC231")
+    except MissionError as exc:
+        c.sink.extend(exc.diagnostics)
+        return None
 
 
 def _region_boxes(
@@ -396,7 +426,8 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
             c.span(()),
             hint="add `targets:` or a `powerline:` section whose spans fit diverters",
         )
-    for t in targets:
+    hits = box_overlaps([t.box for t in targets], [ob.box for ob in obstacles])
+    for t, candidates in zip(targets, hits, strict=True):
         if not t.box.inside(ws):
             c.sink.error(
                 "MC205",
@@ -404,18 +435,28 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
                 t.span,
                 hint="enlarge the workspace or move the target",
             )
-        hold = OrientedBox.axis_aligned(t.box.lo, t.box.hi)
-        for ob in obstacles:
-            if t.box.intersects(ob.box) and (ob.shape is None or solids_overlap(hold, ob.solid)):
-                c.sink.error(
-                    "MC204",
-                    f"target `{t.name}` overlaps obstacle `{ob.name}`",
-                    t.span,
-                    hint="move the target, or reduce the obstacle's clearance"
-                    if ob.kind is not ObstacleKind.BOX
-                    else "move the target or the obstacle",
-                )
-                break
+        hit = _first_overlap(t, candidates, obstacles)
+        if hit is not None:
+            ob = obstacles[hit]
+            c.sink.error(
+                "MC204",
+                f"target `{t.name}` overlaps obstacle `{ob.name}`",
+                t.span,
+                hint="move the target, or reduce the obstacle's clearance"
+                if ob.kind is not ObstacleKind.BOX
+                else "move the target or the obstacle",
+            )
+
+
+def _first_overlap(t: Target, candidates: list[int], obstacles: list[Obstacle]) -> int | None:
+    """The first of the obstacles whose outlines `t`'s box meets (`candidates`, ascending)
+    whose solid it meets too (the outline is the solid of an axis-aligned obstacle)."""
+    hold = OrientedBox.axis_aligned(t.box.lo, t.box.hi)
+    for i in candidates:
+        ob = obstacles[i]
+        if ob.shape is None or solids_overlap(hold, ob.solid):
+            return i
+    return None
 
 
 def _requirements(
@@ -612,13 +653,16 @@ def _powerline(
     c: _Ctx,
     d: dict[str, Any],
     declare: Callable[[str, Path], bool],
+    given: tuple[int, int],
     csv_towers: tuple[CsvTower, ...],
     floors: list[float],
     floor_at_towers: bool,
 ) -> powerline.GeneratedLine | None:
-    """The targets and obstacles of a `powerline` section (MC217, MC218), or None. The
-    workspace's floor is the lowest of `floors`, and of the towers' bases when
-    `floor_at_towers` (an automatic workspace): ground obstacles stand only above it."""
+    """The targets and obstacles of a `powerline` section (MC217, MC218; MC217 and MC240
+    from `buildable.line_problems` before anything is generated, with the `given` numbers
+    of targets and obstacles the file lists), or None. The workspace's floor is the lowest
+    of `floors`, and of the towers' bases when `floor_at_towers` (an automatic workspace):
+    ground obstacles stand only above it."""
     base: Path = ("powerline",)
     towers = _towers(c, d, declare, csv_towers)
     if towers is None:
@@ -659,6 +703,8 @@ def _powerline(
         c.q(d.get("insulator"), Dim.LENGTH, (*base, "insulator"), 1.5),
         min(floors + [t.base[2] for t in towers] if floor_at_towers else floors, default=0.0),
     )
+    for diag in buildable.line_problems(spec, c.smap, given):
+        c.sink.items.append(diag)
     if c.sink.has_errors or len(towers) < 2:
         return None
     if not _conductors_above_ground(c, spec):
@@ -687,11 +733,13 @@ def _timing(c: _Ctx, d: dict[str, Any]) -> Timing:
     period = c.q(d.get("period"), Dim.TIME, (*p, "period"), 1.0)
     sample = c.q(d.get("sample"), Dim.TIME, (*p, "sample"), 0.05)
     ok = True
+    shortest = {"horizon": 0.0, "period": limits.MIN_PERIOD, "sample": limits.MIN_SAMPLE}
     for name, v in (("horizon", horizon), ("period", period), ("sample", sample)):
-        if v <= 0:
+        if v <= 0 or v < shortest[name]:
             c.sink.error(
                 "MC214",
-                f"`timing.{name}` must be positive",
+                f"`timing.{name}` must be positive"
+                + (f" and at least {shortest[name]:g} s" if shortest[name] else ""),
                 c.span((*p, name)),
                 hint="durations are seconds, greater than 0",
             )
@@ -794,13 +842,25 @@ def _drone_limits(c: _Ctx, d: dict[str, Any], p: Path) -> tuple[bool, Vec3, Vec3
         ok = False
     v_max = c.vec(d["max_velocity"], Dim.SPEED, (*p, "max_velocity"))
     a_max = c.vec(d["max_acceleration"], Dim.ACCEL, (*p, "max_acceleration"))
-    for field, vec in (("max_velocity", v_max), ("max_acceleration", a_max)):
+    for field, vec, dim in (
+        ("max_velocity", v_max, Dim.SPEED),
+        ("max_acceleration", a_max, Dim.ACCEL),
+    ):
+        least, unit = limits.MIN_DYNAMIC[dim]
         if min(vec) <= 0:
             c.sink.error(
                 "MC219",
                 f"drone `{d['name']}`: `{field}` must be positive on every axis",
                 c.span((*p, field)),
                 hint="a zero limit forbids motion on that axis",
+            )
+            ok = False
+        elif min(vec) < least:
+            c.sink.error(
+                "MC219",
+                f"drone `{d['name']}`: `{field}` {min(vec):g} is below {least:g} {unit}",
+                c.span((*p, field)),
+                hint=f"limits are SI per axis; a multirotor flies at least {least:g} {unit}",
             )
             ok = False
     return ok, v_max, a_max
@@ -1034,17 +1094,18 @@ def _check_horizon(
     """MC209: a target no active drone can reach, hold and leave to a station within T_N
     (counting from the drone's `available_from`)."""
     active = [d for d in drones if d.role is DroneRole.ACTIVE] or drones
-    worst: tuple[float, Target | None] = (0.0, None)
-    for t in targets:
-        best = math.inf
-        centre = t.box.center
-        for d in active:
-            go = leg_time(d.pad, centre, d.v_max, d.a_max)
-            back = min(leg_time(centre, s.box.center, d.v_max, d.a_max) for s in stations)
-            best = min(best, d.available_from + go + timing.t_install + back)
-        if best > worst[0]:
-            worst = (best, t)
-    need, target = worst
+    if not targets or not stations:
+        return
+    centres = np.array([t.box.center for t in targets], dtype=np.float64)
+    homes = np.array([s.box.center for s in stations], dtype=np.float64)
+    best = np.full(len(targets), math.inf)
+    for d in active:  # all targets at once: the leg-time estimate takes arrays
+        v, a = np.asarray(d.v_max), np.asarray(d.a_max)
+        go = axis_time(centres - np.asarray(d.pad), v, a)
+        back = axis_time(homes[None, :, :] - centres[:, None, :], v, a).min(axis=1)
+        best = np.minimum(best, d.available_from + go + timing.t_install + back)
+    k = int(np.argmax(best))
+    need, target = float(best[k]), targets[k]
     if target is not None and need > timing.horizon:
         late = "wait until a drone is available, " if any(d.available_from for d in active) else ""
         c.sink.error(
