@@ -215,7 +215,7 @@ def _line_negative(spec: powerline.LineSpec, smap: SourceMap) -> list[Diagnostic
                 "the clearance is the margin kept around towers and wires, 0 or more",
             )
         )
-    if spec.wire_piece <= 0:
+    if spec.wire_piece is not None and spec.wire_piece <= 0:
         out.append(
             Diagnostic(
                 "MC217",
@@ -242,11 +242,16 @@ def line_problems(
         for a, b in itertools.pairwise(spec.towers)
     )
     spans, wires = len(spec.towers) - 1, len(spec.wires)
-    piece = min(spec.wire_piece, spec.spacing)
-    rough = (  # floats: at least the exact counts, finite or not
+    every = spec.wires + spec.conductors
+    sag = max((abs(w.sag) for w in every), default=0.0)
+    fit = math.sqrt(sag / powerline.WIRE_FIT) + 1
+    per_length = 1 / spec.wire_piece if spec.wire_piece else 0.0
+    rough = (  # floats: at most 10 times the exact counts' size when those are small
         wires * (length / spec.spacing + spans),
-        len(spec.towers) + wires * (length / piece + spans),
-        wires * (length / 5.0 + 2 * spans),
+        len(spec.towers) * (1 + len(every))
+        + len(every) * (length * per_length + spans * fit)
+        + spans,
+        len(every) * (length / 5.0 + 2 * spans),
     )
     caps = (limits.MAX_TARGETS, limits.MAX_OBSTACLES, limits.MAX_WIRE_POINTS)
     if all(r <= 10 * cap for r, cap in zip(rough, caps, strict=True)):
@@ -254,8 +259,8 @@ def line_problems(
         counts: tuple[float, ...] = (n.targets, n.obstacles, n.wire_points)
     else:
         counts = rough
-    names = ("targets", "obstacles (towers and wire pieces)", "wire points")
-    at = ("spacing", "wire_piece" if spec.wire_piece < spec.spacing else "spacing", "towers")
+    names = ("targets", "obstacles (towers, cross-arms, wire pieces, ground)", "wire points")
+    at = ("spacing", "wire_piece" if spec.wire_piece else "towers", "towers")
     for count, extra, cap, what, key in zip(counts, (*given, 0), caps, names, at, strict=True):
         if count + extra > cap:
             amount = f"{count + extra:,.0f}" if math.isfinite(count) else "unboundedly many"

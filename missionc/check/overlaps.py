@@ -1,7 +1,7 @@
-"""Which obstacle a box overlaps, for many boxes at once (the checker's MC204).
+"""Which obstacles a box overlaps, for many boxes at once (the checker's MC204).
 
-Input: boxes (the targets') and obstacle boxes. Output: per box, the index of the first
-obstacle (in the given order) whose open interior overlaps it (`Box.intersects`), or None.
+Input: boxes (the targets') and obstacle boxes. Output: per box, the indices of the
+obstacles (in the given order) whose open interior overlaps it (`Box.intersects`).
 A sweep along x: obstacles sorted by their lower x, each box tested only against those whose
 x range can reach it, in NumPy; so 10,000 targets along a line of 40,000 wire pieces take a
 fraction of a second instead of minutes.
@@ -16,16 +16,16 @@ import numpy as np
 from missionc.ir.mission import Box
 
 
-def first_overlaps(boxes: Sequence[Box], obstacles: Sequence[Box]) -> list[int | None]:
-    """Per box, the first obstacle it overlaps (see the module docstring)."""
+def box_overlaps(boxes: Sequence[Box], obstacles: Sequence[Box]) -> list[list[int]]:
+    """Per box, every obstacle it overlaps, in the given order (see the module docstring)."""
     if not obstacles:
-        return [None] * len(boxes)
+        return [[] for _ in boxes]
     lo = np.array([o.lo for o in obstacles], dtype=np.float64)
     hi = np.array([o.hi for o in obstacles], dtype=np.float64)
     order = np.argsort(lo[:, 0], kind="stable")
     lo, hi = lo[order], hi[order]
     widest = float(np.max(hi[:, 0] - lo[:, 0])) * (1 + 1e-9) + 1e-9  # rounding kept in
-    out: list[int | None] = []
+    out: list[list[int]] = []
     for b in boxes:
         blo, bhi = np.asarray(b.lo), np.asarray(b.hi)
         # candidates: lo.x < b.hi.x, and lo.x > b.lo.x - widest (else hi.x <= b.lo.x)
@@ -34,5 +34,5 @@ def first_overlaps(boxes: Sequence[Box], obstacles: Sequence[Box]) -> list[int |
         c_lo, c_hi = lo[first:last], hi[first:last]
         hit = np.all(c_lo < bhi, axis=1) & np.all(blo < c_hi, axis=1)
         found = order[first:last][hit]
-        out.append(int(found.min()) if found.size else None)
+        out.append(sorted(int(i) for i in found))
     return out

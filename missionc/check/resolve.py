@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from missionc.check import buildable, geographic, powerline
+from missionc.check.feasibility import feasibility
 from missionc.check.inputs import Inputs
-from missionc.check.overlaps import first_overlaps
+from missionc.check.overlaps import box_overlaps
 from missionc.check.towers_csv import CsvTower, read_towers_csv
 from missionc.diagnostics import DiagnosticSink, MissionError, did_you_mean
 from missionc.ir.events import BY_NAME, Event, Pool
@@ -39,6 +40,7 @@ from missionc.ir.mission import (
     ObjectiveKind,
     Obstacle,
     ObstacleKind,
+    OrientedBox,
     Origin,
     Requirement,
     Safety,
@@ -51,6 +53,7 @@ from missionc.ir.mission import (
     Vec3,
 )
 from missionc.ir.mission import Export as ExportOptions
+from missionc.ir.solid import solids_overlap
 from missionc.ir.span import Span
 from missionc.syntax import limits
 from missionc.syntax.units import Dim, to_si
@@ -180,7 +183,11 @@ def resolve(
 
     line = None
     if "powerline" in data:
-        line = _powerline(c, data["powerline"], declare, (len(targets), len(obstacles)), csv_towers)
+        # an automatic workspace's floor is the lowest of the towers' bases and these boxes'
+        boxes = [s.box for s in stations] + [h.box for h in homes]
+        floors = [b.lo[2] for b in boxes] if auto else [ws.lo[2]]
+        given = (len(targets), len(obstacles))
+        line = _powerline(c, data["powerline"], declare, given, csv_towers, floors, auto)
         if line is not None:
             targets.extend(line.targets)
             obstacles.extend(line.obstacles)
@@ -218,7 +225,7 @@ def resolve(
     if not sink.has_errors:
         _check_horizon(c, drones, targets, stations, timing, mission_name)
     sink.check()
-    return Mission(
+    mission = Mission(
         name=mission_name,
         source_file=smap.file,
         source_sha256=sha256,
@@ -242,6 +249,9 @@ def resolve(
         span=c.span(("mission",)),
         inputs=read,
     )
+    sink.extend(feasibility(mission))
+    sink.check()
+    return mission
 
 
 def _workspace_box(c: _Ctx, data: dict[str, Any]) -> Box:
@@ -416,8 +426,8 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
             c.span(()),
             hint="add `targets:` or a `powerline:` section whose spans fit diverters",
         )
-    hits = first_overlaps([t.box for t in targets], [ob.box for ob in obstacles])
-    for t, hit in zip(targets, hits, strict=True):
+    hits = box_overlaps([t.box for t in targets], [ob.box for ob in obstacles])
+    for t, candidates in zip(targets, hits, strict=True):
         if not t.box.inside(ws):
             c.sink.error(
                 "MC205",
@@ -425,6 +435,7 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
                 t.span,
                 hint="enlarge the workspace or move the target",
             )
+        hit = _first_overlap(t, candidates, obstacles)
         if hit is not None:
             ob = obstacles[hit]
             c.sink.error(
@@ -435,6 +446,17 @@ def _check_targets(c: _Ctx, targets: list[Target], obstacles: list[Obstacle], ws
                 if ob.kind is not ObstacleKind.BOX
                 else "move the target or the obstacle",
             )
+
+
+def _first_overlap(t: Target, candidates: list[int], obstacles: list[Obstacle]) -> int | None:
+    """The first of the obstacles whose outlines `t`'s box meets (`candidates`, ascending)
+    whose solid it meets too (the outline is the solid of an axis-aligned obstacle)."""
+    hold = OrientedBox.axis_aligned(t.box.lo, t.box.hi)
+    for i in candidates:
+        ob = obstacles[i]
+        if ob.shape is None or solids_overlap(hold, ob.solid):
+            return i
+    return None
 
 
 def _requirements(
@@ -569,32 +591,62 @@ def _towers(
     return towers
 
 
-def _wires(c: _Ctx, d: dict[str, Any]) -> list[powerline.WireSpec]:
-    """The power line's wires, each named once."""
+def _wires(c: _Ctx, d: dict[str, Any]) -> tuple[list[powerline.WireSpec], ...]:
+    """The power line's shield wires and phase conductors (the default circuit when the
+    section has no `conductors`, with the shield wires' largest sag), each named once."""
     base: Path = ("powerline",)
     wires: list[powerline.WireSpec] = []
-    wire_names: set[str] = set()
-    for i, w in enumerate(d["wires"]):
-        p: Path = (*base, "wires", i)
-        if w["name"] in wire_names:
-            c.sink.error(
-                "MC202",
-                f"duplicate wire name `{w['name']}`",
-                c.span((*p, "name")),
-                hint="give each wire its own name",
+    conductors: list[powerline.WireSpec] = []
+    names: set[str] = set()
+    for key in ("wires", "conductors"):
+        phase = key == "conductors"
+        for i, w in enumerate(d.get(key, [])):
+            p: Path = (*base, key, i)
+            if w["name"] in names:
+                c.sink.error(
+                    "MC202",
+                    f"duplicate wire name `{w['name']}`",
+                    c.span((*p, "name")),
+                    hint="give each shield wire and conductor its own name",
+                )
+                continue
+            names.add(w["name"])
+            shield_sag = max((x.sag for x in wires), default=0.0) if phase else 0.0
+            sag = c.q(w.get("sag"), Dim.LENGTH, (*p, "sag"), shield_sag)
+            height = (
+                -c.q(w["below"], Dim.LENGTH, (*p, "below"))
+                if phase
+                else c.q(w.get("height", 0), Dim.LENGTH, (*p, "height"))
             )
-            continue
-        wire_names.add(w["name"])
-        wires.append(
-            powerline.WireSpec(
-                w["name"],
-                c.q(w.get("lateral", 0), Dim.LENGTH, (*p, "lateral")),
-                c.q(w.get("height", 0), Dim.LENGTH, (*p, "height")),
-                c.q(w.get("sag", 0), Dim.LENGTH, (*p, "sag")),
-                c.span(p),
-            )
-        )
-    return wires
+            lateral = c.q(w.get("lateral", 0), Dim.LENGTH, (*p, "lateral"))
+            spec = powerline.WireSpec(w["name"], lateral, height, sag, c.span(p), phase)
+            (conductors if phase else wires).append(spec)
+    if "conductors" not in d:
+        sag = max((x.sag for x in wires), default=0.0)
+        span = c.smap.span(base, key=True)
+        conductors = [
+            powerline.WireSpec(name, lateral, -below, sag, span, True)
+            for name, lateral, below in powerline.DEFAULT_CONDUCTORS
+            if name not in names
+        ]
+    return wires, conductors
+
+
+def _conductors_above_ground(c: _Ctx, spec: powerline.LineSpec) -> bool:
+    """MC217 when a conductor would attach at or below a tower's base."""
+    for t in spec.towers:
+        for w in spec.conductors:
+            if t.height + w.height <= 0:
+                c.sink.error(
+                    "MC217",
+                    f"conductor `{w.name}` hangs {-w.height:g} m below the top of tower "
+                    f"`{t.name}`, which is {t.height:g} m high",
+                    t.span,
+                    hint="list the tower's conductors in `powerline.conductors` "
+                    "(`conductors: []` for none)",
+                )
+                return False
+    return True
 
 
 def _powerline(
@@ -602,16 +654,20 @@ def _powerline(
     d: dict[str, Any],
     declare: Callable[[str, Path], bool],
     given: tuple[int, int],
-    csv_towers: tuple[CsvTower, ...] = (),
+    csv_towers: tuple[CsvTower, ...],
+    floors: list[float],
+    floor_at_towers: bool,
 ) -> powerline.GeneratedLine | None:
     """The targets and obstacles of a `powerline` section (MC217, MC218; MC217 and MC240
     from `buildable.line_problems` before anything is generated, with the `given` numbers
-    of targets and obstacles the file lists), or None."""
+    of targets and obstacles the file lists), or None. The workspace's floor is the lowest
+    of `floors`, and of the towers' bases when `floor_at_towers` (an automatic workspace):
+    ground obstacles stand only above it."""
     base: Path = ("powerline",)
     towers = _towers(c, d, declare, csv_towers)
     if towers is None:
         return None
-    wires = _wires(c, d)
+    wires, conductors = _wires(c, d)
     spacing = c.q(d["spacing"], Dim.LENGTH, (*base, "spacing"))
     keep = c.q(d["keep_clear"], Dim.LENGTH, (*base, "keep_clear"))
     hold = d["hold"]
@@ -641,11 +697,17 @@ def _powerline(
         c.q(hold["above"], Dim.LENGTH, (*base, "hold", "above")),
         c.q(hold.get("lateral", 0), Dim.LENGTH, (*base, "hold", "lateral")),
         c.q(d.get("clearance", 0.5), Dim.LENGTH, (*base, "clearance")),
-        c.q(d.get("wire_piece", 5.0), Dim.LENGTH, (*base, "wire_piece")),
+        c.q(d["wire_piece"], Dim.LENGTH, (*base, "wire_piece")) if "wire_piece" in d else None,
+        tuple(conductors),
+        c.q(d.get("conductor_clearance"), Dim.LENGTH, (*base, "conductor_clearance"), 4.6),
+        c.q(d.get("insulator"), Dim.LENGTH, (*base, "insulator"), 1.5),
+        min(floors + [t.base[2] for t in towers] if floor_at_towers else floors, default=0.0),
     )
     for diag in buildable.line_problems(spec, c.smap, given):
         c.sink.items.append(diag)
     if c.sink.has_errors or len(towers) < 2:
+        return None
+    if not _conductors_above_ground(c, spec):
         return None
     line = powerline.generate(spec)
     for sg in line.spans:

@@ -39,6 +39,7 @@ from missionc.emit.waypoints import (
 )
 from missionc.ir.mission import Mission
 from missionc.ir.plan import Plan
+from missionc.ir.solid import distance
 from missionc.ir.trajectory import Trajectory
 from missionc.vehicle.autopilot_path import COORDINATE_RESOLUTION
 from missionc.vehicle.firmware import profile_for
@@ -70,13 +71,12 @@ def _in_flight(plan: Plan, drone: str, times: FloatArray) -> FloatArray:
 
 
 def _clearance(mission: Mission, pos: FloatArray) -> FloatArray:
-    """Per sample [K]: the distance to the nearest obstacle and to the workspace's faces."""
+    """Per sample [K]: the distance to the nearest obstacle (its solid) and to the
+    workspace's faces."""
     lo, hi = np.asarray(mission.workspace.lo), np.asarray(mission.workspace.hi)
     out: FloatArray = np.min(np.minimum(pos - lo[None, :], hi[None, :] - pos), axis=1)
     for ob in mission.obstacles:
-        olo, ohi = np.asarray(ob.box.lo), np.asarray(ob.box.hi)
-        gap = np.maximum(np.maximum(olo[None, :] - pos, pos - ohi[None, :]), 0.0)
-        out = np.minimum(out, np.linalg.norm(gap, axis=1))
+        out = np.minimum(out, distance(ob.solid, pos))
     return out
 
 

@@ -41,7 +41,7 @@ from missionc.emit.geojson import write_geojson
 from missionc.emit.map_features import map_features
 from missionc.emit.margins import clause_margins
 from missionc.emit.scene import FRAME, scene, stamp
-from missionc.ir.mission import Box, Mission, Obstacle
+from missionc.ir.mission import Mission, Obstacle
 from missionc.ir.plan import Plan
 from missionc.ir.stl import Spec
 from missionc.ir.verdict import Verdict
@@ -126,13 +126,6 @@ def pose_bytes(t_ns: int, p: FloatArray, yaw: float) -> bytes:
     ).encode()
 
 
-def _box_arrays(boxes: list[Box]) -> tuple[FloatArray, FloatArray]:
-    return (
-        np.asarray([b.lo for b in boxes], dtype=np.float64).reshape(-1, 3),
-        np.asarray([b.hi for b in boxes], dtype=np.float64).reshape(-1, 3),
-    )
-
-
 def _phase_at(mission: Mission, plan: Plan, drone: str, t: float) -> tuple[str, int, str]:
     """(phase, sortie index or −1, current or next target) of a drone at time t."""
     plans = [p for p in plan.drones if p.drone == drone]
@@ -158,12 +151,17 @@ Message = tuple[int, str, bytes]
 def _nearest_obstacles(
     obs: list[Obstacle], pos_c: Mapping[str, FloatArray]
 ) -> dict[str, tuple[FloatArray, NDArray[np.int64]] | None]:
-    """Per drone, at the coarse samples: the distance to the nearest obstacle and which."""
-    obs_lo, obs_hi = _box_arrays([o.box for o in obs])
+    """Per drone, at the coarse samples: the distance to the nearest obstacle (its exact
+    solid) and which."""
+    solids = [o.solid for o in obs]
+    rot = np.asarray([s.axes for s in solids], dtype=np.float64).reshape(-1, 3, 3)
+    obs_lo = np.asarray([s.lo for s in solids], dtype=np.float64).reshape(-1, 3)
+    obs_hi = np.asarray([s.hi for s in solids], dtype=np.float64).reshape(-1, 3)
     obs_near: dict[str, tuple[FloatArray, NDArray[np.int64]] | None] = {}
     for d, p in pos_c.items():
         if obs:
-            outside = np.maximum(obs_lo[None] - p[:, None], p[:, None] - obs_hi[None])  # [K,O,3]
+            q = np.einsum("oij,kj->koi", rot, p)  # [K, O, 3] in each solid's own axes
+            outside = np.maximum(obs_lo[None] - q, q - obs_hi[None])  # [K, O, 3]
             dist = np.sqrt(np.sum(np.maximum(outside, 0.0) ** 2, axis=2))  # [K, O]
             obs_near[d] = (np.min(dist, axis=1), np.argmin(dist, axis=1))
         else:
@@ -356,8 +354,21 @@ def _events(mission: Mission, plan: Plan, verdict: Verdict) -> list[tuple[int, s
                         t0,
                     )
                 )
+    for cl in verdict.clearances:
+        out.append(
+            _log(
+                max(cl.time, 0.0),
+                LOG_INFO,
+                f"closest to a {cl.kind} obstacle: {cl.margin:.3f} m ({cl.drone}, {cl.obstacle})",
+                "verify",
+                0,
+                src,
+            )
+        )
     for c in sorted(verdict.clauses, key=lambda c: c.name):
         who = f" ({c.drone})" if c.drone else ""
+        if c.region and c.name.startswith("obs["):
+            who += f", nearest obstacle {c.region}"
         level = LOG_INFO if c.robustness >= verdict.epsilon else LOG_WARNING
         rob = f"{c.robustness:.4f}" if math.isfinite(c.robustness) else str(c.robustness)
         t_worst = c.worst_time if math.isfinite(c.worst_time) else 0.0

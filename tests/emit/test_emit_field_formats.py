@@ -91,7 +91,9 @@ def test_map_geojson_is_valid_and_complete(
     fc = FeatureCollection.model_validate(doc)  # RFC 7946 shapes, rings closed, ≥ 4 points
     kinds = [f.properties["kind"] for f in fc.features if f.properties]
     assert kinds.count("tower") == len(m.powerline.towers)  # type: ignore[union-attr]
-    assert kinds.count("wire") == len(m.powerline.wires)  # type: ignore[union-attr]
+    wires = m.powerline.wires  # type: ignore[union-attr]
+    assert kinds.count("wire") == sum(not w.phase for w in wires)
+    assert kinds.count("conductor") == sum(w.phase for w in wires)
     assert kinds.count("station") == len(m.stations) and kinds.count("workspace") == 1
     assert kinds.count("target") == len(m.targets)
     paths = [f for f in doc["features"] if f["properties"]["kind"] == "autopilot_path"]

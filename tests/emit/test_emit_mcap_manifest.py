@@ -115,6 +115,7 @@ def test_manifest_validates_and_records_the_build(artefacts: dict[str, bytes]) -
         "robustness": 0.3,
         "worst_time": 18.5,
         "drone": "d1",
+        "region": "sw",
     }
     assert doc["solver"]["assignment"] == {
         "status": "optimal",

@@ -27,6 +27,7 @@ MISSION = """mission: geo
 {origin}workspace: {{margin: 20, height: 30}}
 powerline:
 {towers}  wires: [{{name: sw, sag: 0.5}}]
+  conductors: []  # 12 m towers: a line without phase conductors
   spacing: 5
   keep_clear: 3
   hold: {{size: [0.6, 0.6, 0.6], above: 1.6}}

@@ -266,27 +266,35 @@ def test_a_tiny_spacing_is_mc240_before_anything_is_generated(spacing: str) -> N
     assert found[0][1] == text[: text.index(f"spacing: {spacing}")].count("\n") + 1
 
 
-def test_the_generated_counts_are_the_counts_generated() -> None:
+@pytest.mark.parametrize("floor", [-5.0, 0.0, 100.0])
+@pytest.mark.parametrize("piece", [5.0, None])
+def test_the_generated_counts_are_the_counts_generated(floor: float, piece: float | None) -> None:
     from missionc.check import powerline
 
     m = load_mission(ROOT / "fixtures" / "line_1span.yaml")
     assert m.powerline is not None
-    sizes = powerline.sizes(
-        powerline.LineSpec(
-            m.powerline.towers,
-            (powerline.WireSpec("sw", 0, 0, 3),),
-            10.0,
-            10.0,
-            (1.0, 1.0, 0.8),
-            1.5,
-            0.0,
-            0.5,
-            5.0,
-        )
+    conductors = tuple(
+        powerline.WireSpec(name, lateral, -below, 2.0, phase=True)
+        for name, lateral, below in powerline.DEFAULT_CONDUCTORS
     )
-    assert sizes.targets == len(m.targets)
-    assert sizes.obstacles == len(m.obstacles)
-    assert sizes.wire_points == sum(len(w.points) for w in m.powerline.wires)
+    spec = powerline.LineSpec(
+        m.powerline.towers,
+        (powerline.WireSpec("sw", 0, 0, 3),),
+        10.0,
+        10.0,
+        (1.0, 1.0, 0.8),
+        1.5,
+        0.0,
+        0.5,
+        piece,
+        conductors,
+        floor=floor,
+    )
+    sizes = powerline.sizes(spec)
+    line = powerline.generate(spec)
+    assert sizes.targets == len(line.targets)
+    assert sizes.obstacles == len(line.obstacles)
+    assert sizes.wire_points == sum(len(w.points) for w in line.powerline.wires)
 
 
 # ------------------------------------------------------------------------------ formulas

@@ -6,6 +6,7 @@ workspace: {min: [-10, -20, 0], max: [40, 10, 20]}
 powerline:
   towers_csv: survey/towers.csv
   wires: [{name: sw, sag: 0.2}]
+  conductors: []  # 9 m towers: a line without phase conductors
   spacing: 10 m
   keep_clear: 8 m
   hold: {size: [0.6, 0.6, 0.6], above: 1.0}
