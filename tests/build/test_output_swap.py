@@ -132,7 +132,8 @@ _WRITER = textwrap.dedent(
 def pinned(folder: Path) -> dict[str, bytes] | None:
     """The files of `folder` read through one open descriptor of it (`os.fwalk`): what a
     reader that opens the folder first sees, whatever is renamed meanwhile; None when the
-    build it was reading was removed under it (replaced by a newer one)."""
+    build it was reading was removed under it (replaced by a newer one), or when `fwalk`
+    found another folder at the path than the one it opened (it then yields nothing)."""
     out = {}
     try:
         for top, _dirs, names, fd in os.fwalk(folder):
@@ -143,7 +144,7 @@ def pinned(folder: Path) -> dict[str, bytes] | None:
                     out[(rel / name).as_posix()] = handle.read()
     except FileNotFoundError:
         return None
-    return out
+    return out or None
 
 
 def _version_in(rel: str, data: bytes) -> int:
