@@ -11,8 +11,8 @@ import math
 import platform
 import sys
 import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING
 import click
 
 from missionc import __version__
-from missionc.check.mission_file import load_mission
+from missionc.cache import Cache
+from missionc.check.mission_file import load_mission, read_source
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.dump import dump_ir
 from missionc.ir.mission import Mission
@@ -96,6 +97,24 @@ class BuildResult:
     contingencies: str | None = None
     changes: str | None = None
     """With `check_only` and stale files: what changed, as `missionc diff` says it."""
+    files: Mapping[str, bytes] | None = field(default=None, repr=False)
+    """The artefacts of a build not yet delivered (`build(..., deliver=False)`)."""
+
+
+@dataclass(frozen=True)
+class Source:
+    """A mission file read where the build was asked for (a cluster's client): the path as
+    given (diagnostics and artefacts name it so), its absolute path and its text."""
+
+    path: str
+    resolved: str
+    text: str
+
+
+def read_mission_source(path: str | Path) -> Source:
+    """The `Source` of a mission file (MC105 when it cannot be read as UTF-8)."""
+    text, _sha = read_source(path)
+    return Source(str(path), str(Path(path).resolve()), text)
 
 
 def _event_replans(
@@ -224,13 +243,16 @@ def _contingencies(
     return table.text(), files, table.to_json()
 
 
-def _build_results(path: str | Path, mission: str, ctx: BuildContext) -> bytes:
-    """`build_results.json`: the source, the wall time of each stage, versions and host
-    (the one file that differs between identical builds)."""
+def _build_results(source: str, mission: str, ctx: BuildContext) -> bytes:
+    """`build_results.json`: the source, the wall time of each stage, versions and host,
+    the jobs and the cache's hits and misses (the one file that differs between identical
+    builds)."""
     results = {
         "mission": mission,
-        "source": str(Path(path).resolve()),
+        "source": source,
         "timings_s": {k: round(v, 3) for k, v in ctx.timings.items()},
+        "jobs": ctx.jobs,
+        "cache": ctx.cache.stats.to_json() if ctx.cache is not None else None,
         "versions": _versions(),
         "host": {
             "node": platform.node(),
@@ -252,14 +274,26 @@ def build(
     events: bool = True,
     contingencies: ContingencyMode | bool | None = None,
     jobs: int = 1,
+    cache: Cache | None = None,
+    source: Source | None = None,
+    deliver: bool = True,
 ) -> BuildResult:
     """Build one mission into `out_dir/<mission>/` (or, with `check_only`, compare only):
     the stages, then a replan build per event of the mission file (`events`) and, with
     `contingencies` (a depth; True is the full replan), the table of drone losses the fleet
-    can absorb, with each verified replan under `contingencies/`; its rows run in `jobs`
-    processes. The manifest is written last, once, with the replans' and contingencies'
-    sections and the sha256 of their files."""
-    ctx = BuildContext(options or BuildOptions(), progress or (lambda _m: None))
+    can absorb, with each verified replan under `contingencies/`. `jobs` worker processes
+    run the independent NLPs, the verifier's parts and the contingency rows; `cache` keeps
+    the stages' results (`missionc.cache`). The manifest is written last, once, with the
+    replans' and contingencies' sections and the sha256 of their files. `source` is the
+    file already read (by a cluster's client); with `deliver` False nothing is written and
+    the result carries the files, for `deliver_build`."""
+    ctx = BuildContext(
+        options or BuildOptions(),
+        progress or (lambda _m: None),
+        jobs=jobs,
+        cache=cache,
+        source_text=source.text if source is not None else None,
+    )
     state = run(path, ctx)
     assert state.mission is not None
     files = dict(state.emission.files) if state.emission is not None else {}
@@ -281,8 +315,28 @@ def build(
         files["manifest.json"] = state.emission.manifest(sections=sections, later=later)
     files.update(later)
     files.update(_review_views(files, ctx))
-    files["build_results.json"] = _build_results(path, state.mission.name, ctx)
-    folder = Path(out_dir) / state.mission.name
+    resolved = source.resolved if source is not None else str(Path(path).resolve())
+    files["build_results.json"] = _build_results(resolved, state.mission.name, ctx)
+    result = BuildResult(
+        state.mission.name,
+        Path(out_dir) / state.mission.name,
+        state.verdict,
+        ctx.timings,
+        (),
+        tuple(replans),
+        tuple(warnings),
+        table_text,
+        None,
+        files,
+    )
+    return deliver_build(result, check_only) if deliver else result
+
+
+def deliver_build(result: BuildResult, check_only: bool = False) -> BuildResult:
+    """Write the files of an undelivered build into its folder (or, with `check_only`,
+    compare them with it); the result without its files."""
+    assert result.files is not None, "the build was delivered already"
+    files, folder = dict(result.files), result.folder
     stale: tuple[str, ...] = ()
     changes = None
     if check_only:
@@ -293,17 +347,7 @@ def build(
             changes = change_summary(folder, files)
     else:
         write_atomically(folder, files)
-    return BuildResult(
-        state.mission.name,
-        folder,
-        state.verdict,
-        ctx.timings,
-        stale,
-        tuple(replans),
-        tuple(warnings),
-        table_text,
-        changes,
-    )
+    return dataclasses.replace(result, stale=stale, changes=changes, files=None)
 
 
 def replan(build_dir: str | Path, event_texts: Sequence[str]) -> list[tuple[Path, str]]:

@@ -6,6 +6,7 @@ internal error. A user error never prints a traceback.
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 import traceback
@@ -148,11 +149,12 @@ def _progress_printer(name: str) -> Callable[[str], None]:
 
 
 def _build_one(
-    args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool, str | None, int],
+    args: tuple[str, str, BuildOptions, tuple[str, ...], bool, bool, str | None, int, str | None],
 ) -> api.BuildResult:
+    from missionc.cache import Cache
     from missionc.replan.contingency import ContingencyMode
 
-    path, out, options, emit, check_only, show, contingencies, jobs = args
+    path, out, options, emit, check_only, show, contingencies, jobs, cache = args
     progress = _progress_printer(Path(path).stem) if show else None
     return api.build(
         path,
@@ -163,7 +165,47 @@ def _build_one(
         progress=progress,
         contingencies=ContingencyMode(contingencies) if contingencies else None,
         jobs=jobs,
+        cache=Cache(cache) if cache else None,
     )
+
+
+def _on_cluster(
+    files: Sequence[str],
+    out: str,
+    options: BuildOptions,
+    emit: tuple[str, ...],
+    check_only: bool,
+    contingencies: str | None,
+    cache: str | None,
+    scheduler: str | None,
+    jobs: int,
+) -> tuple[list[api.BuildResult], list[Diagnostic]]:
+    """Build `files` on a Dask cluster (`missionc.cluster`): the results and diagnostics."""
+    from missionc import cluster
+
+    results: list[api.BuildResult] = []
+    errors: list[Diagnostic] = []
+    tasks = []
+    for f in files:
+        try:
+            source = api.read_mission_source(f)
+        except MissionError as exc:
+            errors.extend(exc.diagnostics)
+            continue
+        tasks.append(cluster.MissionTask(source, out, options, emit, contingencies, cache))
+    printer = _progress_printer("cluster")
+    for r in cluster.build_many(
+        tasks,
+        scheduler=scheduler,
+        workers=jobs,
+        check_only=check_only,
+        progress=lambda mission, stage: printer(f"{mission}: {stage}"),
+    ):
+        if isinstance(r, cluster.Failed):
+            errors.extend(r.diagnostics)
+        else:
+            results.append(r)
+    return results, errors
 
 
 @main.command()
@@ -189,8 +231,23 @@ def _build_one(
     default=1,
     show_default=True,
     type=click.IntRange(1, 64),
-    help="Missions built in parallel (separate processes); for one mission, its contingency "
-    "replans.",
+    help="Worker processes. Several missions: built side by side on a local Dask cluster of "
+    "N workers. One mission: its independent NLPs, verifier parts and contingency replans.",
+)
+@click.option(
+    "--cache",
+    "cache_dir",
+    default=None,
+    type=click.Path(file_okay=False),
+    help="Build cache folder (default DIR/.missionc-cache): stages whose inputs did not "
+    "change are not computed again. Verification always runs.",
+)
+@click.option("--no-cache", is_flag=True, help="Build everything afresh; read and write no cache.")
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="Build the missions on the Dask cluster at ADDRESS (e.g. tcp://10.0.0.5:8786).",
 )
 @click.option(
     "--emit-ir",
@@ -232,39 +289,48 @@ def build(
     formulation: str | None,
     contingencies: bool,
     depth: str,
+    cache_dir: str | None,
+    no_cache: bool,
+    scheduler: str | None,
     fmt: str,
 ) -> None:
     """Build mission FILES into verified autopilot missions, an MCAP log and a manifest."""
+    from missionc.cache import DEFAULT_FOLDER
+
     emit = api.parse_emit_ir(emit_ir, allowed=api.IR_KINDS)
     options = BuildOptions(time_limit, gap, Formulation(formulation) if formulation else None)
+    if no_cache and cache_dir:
+        raise click.UsageError("--cache and --no-cache exclude each other")
+    cache = None if no_cache else str(Path(cache_dir or Path(out) / DEFAULT_FOLDER).resolve())
+    depth_or_none = depth if contingencies else None
+    on_cluster = bool(scheduler) or (jobs > 1 and len(files) > 1)
+    if on_cluster and importlib.util.find_spec("distributed") is None:
+        raise click.UsageError(
+            "building several missions side by side (--jobs > 1) or on a cluster "
+            "(--scheduler) needs Dask: pip install 'missionc[cluster]'"
+        )
 
     def body() -> int:
-        # one mission: its contingency replans use the jobs; several: the missions do
+        # one mission: its NLPs, verifier parts and contingency replans use the jobs;
+        # several: the missions do, on a Dask cluster
         inner = jobs if len(files) == 1 else 1
         jobs_args = [
-            (f, out, options, emit, check_only, jobs == 1, depth if contingencies else None, inner)
+            (f, out, options, emit, check_only, jobs == 1, depth_or_none, inner, cache)
             for f in files
         ]
         results: list[api.BuildResult] = []
         errors: list[Diagnostic] = []
-        if jobs == 1 or len(files) == 1:
+        if on_cluster:
+            outcomes, errors = _on_cluster(
+                files, out, options, emit, check_only, depth_or_none, cache, scheduler, jobs
+            )
+        else:
             outcomes = []
             for a in jobs_args:
                 try:
                     outcomes.append(_build_one(a))
                 except MissionError as exc:
                     errors.extend(exc.diagnostics)
-        else:
-            from concurrent.futures import ProcessPoolExecutor
-
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                futures = [pool.submit(_build_one, a) for a in jobs_args]
-                outcomes = []
-                for fut in futures:
-                    try:
-                        outcomes.append(fut.result())
-                    except MissionError as exc:
-                        errors.extend(exc.diagnostics)
         results.extend(outcomes)
         stale = False
         for r in results:
@@ -337,6 +403,131 @@ def replan(build_dir: str, events: tuple[str, ...], fmt: str) -> None:
 
     # one event: its diagnostics quote it (`--event:1:COL`, the text and a caret)
     _run(fmt, body, {"--event": events[0]} if len(events) == 1 else None)
+
+
+@main.group()
+def generate() -> None:
+    """Write generated mission files (scenarios for fleet sizing and benchmarks)."""
+
+
+@generate.command(name="line")
+@click.option("--spans", type=click.IntRange(1, 1000), required=True, help="Spans of the line.")
+@click.option("--drones", type=click.IntRange(1, 500), required=True, help="Drones of the fleet.")
+@click.option(
+    "--capacity",
+    type=click.IntRange(1, 100),
+    default=5,
+    show_default=True,
+    help="Diverters a drone carries per sortie.",
+)
+@click.option(
+    "--stations",
+    type=click.IntRange(0, 500),
+    default=0,
+    show_default=True,
+    help="Refilling stations, alternately on each side (0: one per 2.5 spans).",
+)
+@click.option(
+    "--spacing",
+    type=click.FloatRange(min=1.0),
+    default=10.0,
+    show_default=True,
+    help="Metres between diverters.",
+)
+@click.option(
+    "--seed",
+    type=int,
+    default=0,
+    show_default=True,
+    help="Seed of the span lengths, tower heights and bends.",
+)
+@click.option(
+    "--span-length",
+    type=click.FloatRange(min=40.0),
+    default=300.0,
+    show_default=True,
+    help="Mean span length (m).",
+)
+@click.option(
+    "--bend",
+    type=click.FloatRange(0.0, 59.0),
+    default=5.0,
+    show_default=True,
+    help="Largest turn of the line at a tower (degrees; 0: straight).",
+)
+@click.option(
+    "--tower-height",
+    type=click.FloatRange(min=10.0),
+    default=40.0,
+    show_default=True,
+    help="Mean tower height (m); each varies by up to 5 m.",
+)
+@click.option(
+    "--wires", type=click.IntRange(1, 2), default=1, show_default=True, help="Shield wires."
+)
+@click.option(
+    "--horizon",
+    "horizon_min",
+    type=click.IntRange(1, 24 * 60),
+    default=None,
+    help="Horizon in minutes (default: 1.5 times an estimate of the makespan).",
+)
+@click.option("--name", default=None, help="Mission name (default line_<N>span_<K>d_s<seed>).")
+@click.option(
+    "-o",
+    "--out",
+    "out",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Write the mission file here (default: standard output).",
+)
+def generate_line(
+    spans: int,
+    drones: int,
+    capacity: int,
+    stations: int,
+    spacing: float,
+    seed: int,
+    span_length: float,
+    bend: float,
+    tower_height: float,
+    wires: int,
+    horizon_min: int | None,
+    name: str | None,
+    out: str | None,
+) -> None:
+    """A power line of SPANS spans with a fleet of DRONES drones, as a mission file."""
+    from missionc.generate import LineScenario, line_mission
+
+    scenario = LineScenario(
+        spans=spans,
+        drones=drones,
+        capacity=capacity,
+        stations=stations,
+        spacing=spacing,
+        seed=seed,
+        span_length=span_length,
+        bend=bend,
+        tower_height=tower_height,
+        wires=wires,
+        horizon_min=horizon_min,
+        name=name,
+    )
+
+    def body() -> int:
+        generated = line_mission(scenario)
+        if out is None:
+            sys.stdout.write(generated.text)
+        else:
+            Path(out).write_text(generated.text, encoding="utf-8")
+            click.echo(
+                f"{out}: {generated.name}, {generated.targets} diverters over "
+                f"{generated.length / 1000:.2f} km, horizon {generated.horizon_min} min",
+                err=True,
+            )
+        return 0
+
+    _run("human", body)
 
 
 @main.command(name="explain")

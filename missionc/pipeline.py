@@ -12,11 +12,20 @@ stages before it and adds its own (frozen dataclasses; nothing is changed in pla
                                      sortie records the manifest is assembled from)
 
 Solver modules are imported inside their stage so that `missionc check` starts fast.
+
+With a cache (`BuildContext.cache`), the assign and optimise stages store their result under
+the sha256 of the code version and of what they read: the mission as the stages read it
+(`stage_mission`: no spans, events, description or source name) and, for optimise, the plan;
+the optimise stage also caches each NLP (`missionc.trajectory.parallel`). The verify stage is
+never cached: every build checks the trajectory it emits. `BuildContext.jobs` > 1 runs the
+independent NLPs and the verifier's clauses in that many worker processes, with the same
+result as one.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -24,11 +33,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from missionc import __version__
+from missionc.cache import Cache, memo
 from missionc.ir.mission import Formulation, Mission
 from missionc.ir.plan import Plan
 from missionc.ir.stl import Spec
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
+from missionc.workers import SERIAL, Workers
 
 if TYPE_CHECKING:
     from missionc.emit import Emission
@@ -46,11 +57,17 @@ class BuildOptions:
 
 @dataclass
 class BuildContext:
-    """Options, the progress callback and the wall time of each stage (build_results.json)."""
+    """Options, the progress callback and the wall time of each stage (build_results.json);
+    the worker processes (`jobs`), the build cache (None: no cache) and the mission file's
+    text when it was read elsewhere (by the client of a cluster: `source_text`)."""
 
     options: BuildOptions = BuildOptions()
     progress: Callable[[str], None] = lambda _msg: None
     timings: dict[str, float] = field(default_factory=dict)
+    jobs: int = 1
+    cache: Cache | None = None
+    workers: Workers = SERIAL
+    source_text: str | None = None
 
 
 @dataclass(frozen=True)
@@ -71,9 +88,12 @@ def _need(value: Any, what: str) -> Any:
 
 
 def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.check.mission_file import load_mission
+    from missionc.check.mission_file import load_mission, load_mission_text
 
-    mission = load_mission(s.source)
+    if ctx.source_text is None:
+        mission = load_mission(s.source)
+    else:
+        mission = load_mission_text(ctx.source_text, str(s.source))
     o = ctx.options
     if o.assign_time_limit is not None or o.assign_gap is not None or o.formulation is not None:
         solver = dataclasses.replace(
@@ -94,16 +114,44 @@ def stage_lower(s: BuildState, ctx: BuildContext) -> BuildState:
     return dataclasses.replace(s, spec=lower(_need(s.mission, "the mission")))
 
 
+def stage_mission(mission: Mission) -> Mission:
+    """The mission as the assign and optimise stages read it: without its events (the
+    replans'), description and source file name and sha256 (the manifest's)."""
+    return dataclasses.replace(mission, events=(), description="", source_file="", source_sha256="")
+
+
 def stage_assign(s: BuildState, ctx: BuildContext) -> BuildState:
     from missionc.assign import assign
+    from missionc.statefiles.read import plan_from_data
+    from missionc.statefiles.write import plan_state
 
-    return dataclasses.replace(s, plan=assign(_need(s.mission, "the mission")))
+    mission = stage_mission(_need(s.mission, "the mission"))
+    plan = memo(
+        ctx.cache,
+        "assign",
+        (mission,),
+        lambda: assign(mission),
+        plan_state,
+        lambda payload: plan_from_data(json.loads(payload), mission),
+    )
+    return dataclasses.replace(s, plan=plan)
 
 
 def stage_optimise(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.trajectory import optimise
+    from missionc.statefiles.read import trajectory_from_data
+    from missionc.statefiles.write import trajectory_state
+    from missionc.trajectory import GroupRunner, optimise
 
-    traj = optimise(_need(s.mission, "the mission"), _need(s.plan, "the plan"))
+    mission, plan = stage_mission(_need(s.mission, "the mission")), _need(s.plan, "the plan")
+    runner = GroupRunner(ctx.workers, ctx.cache)
+    traj = memo(
+        ctx.cache,
+        "optimise",
+        (mission, plan),
+        lambda: optimise(mission, plan, runner=runner),
+        trajectory_state,
+        lambda payload: trajectory_from_data(json.loads(payload), mission, plan),
+    )
     return dataclasses.replace(s, trajectory=traj)
 
 
@@ -112,7 +160,7 @@ def stage_verify(s: BuildState, ctx: BuildContext) -> BuildState:
 
     mission, plan = _need(s.mission, "the mission"), _need(s.plan, "the plan")
     trajectory, spec = _need(s.trajectory, "the trajectory"), _need(s.spec, "the spec")
-    verdict = require_verified(mission, plan, trajectory, spec)
+    verdict = require_verified(mission, plan, trajectory, spec, ctx.workers)
     return dataclasses.replace(s, verdict=verdict)
 
 
@@ -144,13 +192,19 @@ STAGE_NAMES = tuple(name for name, _ in STAGES)
 
 
 def run(source: str | Path, ctx: BuildContext) -> BuildState:
-    """Run the stages in order (up to `ctx.options.stop_after`); MissionError stops the run."""
+    """Run the stages in order (up to `ctx.options.stop_after`); MissionError stops the run.
+    The worker processes of `ctx.jobs` are started when first needed and closed at the end."""
     state = BuildState(Path(source))
-    for name, fn in STAGES:
-        ctx.progress(name)
-        start = time.perf_counter()
-        state = fn(state, ctx)
-        ctx.timings[name] = time.perf_counter() - start
-        if ctx.options.stop_after == name:
-            break
+    with Workers(ctx.jobs) as workers:
+        ctx.workers = workers
+        try:
+            for name, fn in STAGES:
+                ctx.progress(name)
+                start = time.perf_counter()
+                state = fn(state, ctx)
+                ctx.timings[name] = time.perf_counter() - start
+                if ctx.options.stop_after == name:
+                    break
+        finally:
+            ctx.workers = SERIAL
     return state

@@ -11,6 +11,11 @@ Sorties are separated by refills and only the separation Γ_dis couples drones, 
    their current solutions, every other drone held constant; until no conflict remains.
 `TrajectorySettings.decompose = False` solves all active drones in one NLP instead.
 
+Each NLP is a `SolveTask` (`solve_task.py`: exactly what it reads) run by a `GroupRunner`
+(`parallel.py`): the single-drone solves of step 1 are independent and run side by side in
+its workers; the re-solves of step 2 run one after the other, each against the drones' latest
+solutions, as a serial build runs them; any of them may come from the build cache.
+
 Failures (IPOPT not converged, or ρ* < ε) raise MissionError with MC404 naming the tightest
 margins: a target or station window (drone and sortie), an obstacle or a pair of drones.
 """
@@ -34,8 +39,10 @@ from missionc.trajectory.clauses import NlpClauses, nlp_clauses
 from missionc.trajectory.epigraph import GroupSolution, solve_group
 from missionc.trajectory.guess import drone_guess, obstacle_set
 from missionc.trajectory.layout import Layout
+from missionc.trajectory.parallel import GroupRunner
 from missionc.trajectory.settings import StageLog, TrajectorySettings, nlp_stride
 from missionc.trajectory.solution import dense_positions, drone_ir
+from missionc.trajectory.solve_task import SolveTask, group_task
 from missionc.trajectory.terms import Terms, face_margins, update_terms
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.clock import n_periods, samples_per_period
@@ -130,6 +137,19 @@ def solve_refined(
         update_terms(terms, clauses, group, dense, stride, settings.nearness, reference=reference)
         sol = solve({d: (sol.positions[d], sol.velocities[d]) for d in group})
     return sol
+
+
+def solve_task(task: SolveTask) -> GroupSolution:
+    """The solution of one task (`solve_refined` on the task's view of the stage's inputs)."""
+    return solve_refined(
+        task.mission,
+        task.windows,
+        task.clauses,
+        task.group,
+        task.start,
+        task.constant,
+        task.settings,
+    )
 
 
 def conflicts(
@@ -232,11 +252,16 @@ def _fail(mission: Mission, sol: GroupSolution, why: str) -> Diagnostic:
 
 
 def optimise_epigraph(
-    mission: Mission, plan: Plan, settings: TrajectorySettings
+    mission: Mission,
+    plan: Plan,
+    settings: TrajectorySettings,
+    runner: GroupRunner | None = None,
 ) -> tuple[Trajectory, StageLog]:
     """Plan IR → Trajectory IR with the epigraph formulation (see the module docstring), with
-    the log of the NLPs solved. Raises MissionError (MC404) when no trajectory reaches ε."""
+    the log of the NLPs solved (by `runner`: in this process, without cache, by default).
+    Raises MissionError (MC404) when no trajectory reaches ε."""
     t0 = time.perf_counter()
+    run = runner or GroupRunner()
     n = n_periods(mission.timing)
     clauses = nlp_clauses(lower_scheduled(mission, plan), mission.timing)
     windows = all_windows(mission, plan, clauses)
@@ -248,8 +273,8 @@ def optimise_epigraph(
     log: list[GroupSolution] = []
     best: dict[tuple[str, ...], GroupSolution] = {}
     groups = [(d,) for d in free] if settings.decompose else ([free] if free else [])
-    for grp in groups:
-        sol = solve_refined(mission, windows, clauses, grp, state, idle, settings)
+    first = [group_task(mission, windows, clauses, g, state, idle, settings) for g in groups]
+    for grp, sol in zip(groups, run.solve(first, solve_task), strict=True):
         log.append(sol)
         best[grp] = sol
         state.update({d: (sol.positions[d], sol.velocities[d]) for d in grp})
@@ -275,7 +300,8 @@ def optimise_epigraph(
             for grp_free in groups_now:
                 dense = {d: dense_positions(mission, *state[d]) for d in sorted(state)}
                 constant = {d: dense[d] for d in dense if d not in grp_free}
-                sol = solve_refined(mission, windows, clauses, grp_free, state, constant, settings)
+                task = group_task(mission, windows, clauses, grp_free, state, constant, settings)
+                (sol,) = run.solve([task], solve_task)
                 log.append(sol)
                 for key in [k for k in best if set(k) & set(grp_free)]:
                     del best[key]
