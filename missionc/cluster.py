@@ -104,12 +104,17 @@ def build_many(
     workers: int = 2,
     check_only: bool = False,
     progress: ProgressFn | None = None,
+    client: Any = None,
 ) -> list[api.BuildResult | Failed]:
-    """Build `tasks` on the cluster (see the module docstring); results in task order."""
+    """Build `tasks` on the cluster (see the module docstring); results in task order. A
+    `client` given is used as it is (and left open): a caller's own cluster."""
     from distributed import as_completed
 
     report = progress or (lambda _m, _s: None)
-    client, cluster = _client(scheduler, workers)
+    own = client is None
+    cluster = None
+    if own:
+        client, cluster = _client(scheduler, workers)
     try:
         client.subscribe_topic(TOPIC, lambda event: report(event[1]["mission"], event[1]["stage"]))
         futures = [
@@ -125,6 +130,8 @@ def build_many(
             report(Path(tasks[i].source.path).stem, "failed" if isinstance(r, Failed) else "done")
         return [r for r in outcomes if r is not None]
     finally:
-        client.close()
+        client.unsubscribe_topic(TOPIC)
+        if own:
+            client.close()
         if cluster is not None:
             cluster.close()

@@ -6,12 +6,14 @@ loader, so it is valid) and its figures. The same scenario always gives the same
 
 The line starts at the origin heading `heading` degrees (east = 0, counter-clockwise); each
 tower after the second turns it by up to ±`bend` degrees (0: straight). Span lengths vary by
-up to ±`length_jitter` of `span_length`, tower heights by up to ±`height_jitter` metres of
-`tower_height`. Diverters follow the powerline rules of the mission file (`spacing`,
-`keep_clear`, one hold box 1.5 m above the wire). `stations` refilling stations stand evenly
-along the line, `station_offset` metres to its side, alternately left and right; the drones
-are spread over them in turn, their pads 6 m apart. The horizon, unless given, is 1.5 times
-an estimate of the makespan (`makespan_estimate`), rounded up to whole minutes.
+up to ±`length_jitter` of `span_length`; tower heights stay within ±`height_jitter` metres
+of `tower_height`, each at most `MAX_SLOPE` of its span above or below the last; the wires
+sag by `SAG` of the mean span length. Diverters follow the powerline rules of the mission
+file (`spacing`, `keep_clear`, one hold box 1.5 m above the wire). `stations` refilling
+stations stand evenly along the line, `station_offset` metres to its side, alternately left
+and right; the drones are spread over them in turn, their pads 6 m apart. The horizon,
+unless given, is 1.5 times an estimate of the makespan (`makespan_estimate`), rounded up to
+whole minutes.
 """
 
 from __future__ import annotations
@@ -25,6 +27,10 @@ from missionc.check.powerline import targets_per_span
 
 PAD_SPACING = 6.0
 """Metres between the pads of drones sharing a station (more than the separation)."""
+MAX_SLOPE = 0.03
+"""Largest rise of the wire between two towers, per metre of span."""
+SAG = 0.01
+"""Sag of a wire at mid-span, per metre of the mean span length."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,18 +91,19 @@ def _fmt(x: float) -> str:
 
 def _line(sc: LineScenario, rng: random.Random) -> _Line:
     angle = math.radians(sc.heading)
-    towers = [(0.0, 0.0, sc.tower_height + rng.uniform(-1, 1) * sc.height_jitter)]
+    lo, hi = sc.tower_height - sc.height_jitter, sc.tower_height + sc.height_jitter
+    towers = [(0.0, 0.0, round(sc.tower_height + rng.uniform(-1, 1) * sc.height_jitter, 1))]
     dirs = []
     for k in range(sc.spans):
         if k > 0:
             angle += math.radians(rng.uniform(-sc.bend, sc.bend))
         length = sc.span_length * (1.0 + rng.uniform(-1, 1) * sc.length_jitter)
-        x, y, _ = towers[-1]
+        x, y, h = towers[-1]
         u = (math.cos(angle), math.sin(angle))
-        height = sc.tower_height + rng.uniform(-1, 1) * sc.height_jitter
-        towers.append((round(x + length * u[0], 1), round(y + length * u[1], 1), round(height, 1)))
+        step = MAX_SLOPE * length * rng.uniform(-1, 1)
+        height = round(min(hi, max(lo, h + step)), 1)
+        towers.append((round(x + length * u[0], 1), round(y + length * u[1], 1), height))
         dirs.append(u)
-    towers[0] = (0.0, 0.0, round(towers[0][2], 1))
     return _Line(tuple(towers), tuple(dirs))
 
 
@@ -204,12 +211,13 @@ def line_mission(sc: LineScenario) -> GeneratedMission:
     ys = [t[1] for t in line.towers] + [s[2] for s in stations]
     margin = max(s[3] for s in stations) + 20.0
     top = max(t[2] for t in line.towers) + 20.0
+    sag = _fmt(max(0.2, SAG * sc.span_length))
     wires = (
-        ["    - {name: sw, lateral: 0, height: 0, sag: 3}"]
+        [f"    - {{name: sw, lateral: 0, height: 0, sag: {sag}}}"]
         if sc.wires == 1
         else [
-            "    - {name: swl, lateral: 3, height: 0, sag: 3}",
-            "    - {name: swr, lateral: -3, height: 0, sag: 3}",
+            f"    - {{name: swl, lateral: 3, height: 0, sag: {sag}}}",
+            f"    - {{name: swr, lateral: -3, height: 0, sag: {sag}}}",
         ]
     )
     station_lines = [
