@@ -11,8 +11,9 @@ the output folders need not be shared either. The cache folder is the one every 
 on a cluster of several machines, put it on a filesystem they share to share it (a worker that
 cannot write it builds without it). A task runs its mission's stages in one process (the
 cluster's workers are its parallelism), and the same mission gives the same bytes on any
-worker as in a serial build. Progress: each worker reports its mission's stages on the topic
-`missionc-progress`, which the client passes to `progress(mission, stage)`.
+worker as in a serial build. Progress: each worker reports the end of each stage of its
+mission (`assign 2.0 s, 7 sorties, optimal`) on the topic `missionc-progress`, which the
+client passes to `progress(mission, line)`; the client adds `done` or `failed` per mission.
 """
 
 from __future__ import annotations
@@ -59,6 +60,10 @@ def _report(mission: str, stage: str) -> None:
         pass
 
 
+def _stage_line(stage: str, seconds: float, what: str) -> str:
+    return f"{stage} {seconds:.1f} s" + (f", {what}" if what else "")
+
+
 def run_task(task: MissionTask) -> api.BuildResult | Failed:
     """Build one mission in memory (on a worker): its undelivered result, or its diagnostics."""
     from missionc.replan.contingency import ContingencyMode
@@ -70,7 +75,7 @@ def run_task(task: MissionTask) -> api.BuildResult | Failed:
             task.out,
             options=task.options,
             emit=task.emit,
-            progress=lambda stage: _report(name, stage),
+            done=lambda stage, seconds, what: _report(name, _stage_line(stage, seconds, what)),
             contingencies=ContingencyMode(task.contingencies) if task.contingencies else None,
             cache=Cache(task.cache) if task.cache else None,
             source=task.source,
