@@ -15,9 +15,11 @@ Solver modules are imported inside their stage so that `missionc check` starts f
 
 With a cache (`BuildContext.cache`), the assign and optimise stages store their result under
 the sha256 of the code version and of what they read: the mission as the stages read it
-(`stage_mission`: no spans, events, description or source name) and, for optimise, the plan;
-the optimise stage also caches each NLP (`missionc.trajectory.parallel`). The verify stage is
-never cached: every build checks the trajectory it emits. `BuildContext.jobs` > 1 runs the
+(`stage_mission`: no spans, events, description, source names or `timing.start`; a tower
+CSV's towers are in it) and, for optimise, the plan; the optimise stage also caches each NLP
+(`missionc.trajectory.parallel`). The verify and emit stages are never cached: every build
+checks the trajectory it emits and writes its files afresh (the wall clock, the manifest's
+input files). `BuildContext.jobs` > 1 runs the
 independent NLPs and the verifier's clauses in that many worker processes, with the same
 result as one.
 """
@@ -118,9 +120,19 @@ def stage_lower(s: BuildState, ctx: BuildContext) -> BuildState:
 
 
 def stage_mission(mission: Mission) -> Mission:
-    """The mission as the assign and optimise stages read it: without its events (the
-    replans'), description and source file name and sha256 (the manifest's)."""
-    return dataclasses.replace(mission, events=(), description="", source_file="", source_sha256="")
+    """The mission as the assign and optimise stages read it (and their cache keys): without
+    its events (the replans'), description, source file name and sha256 and the files it
+    was read from (the manifest's; a tower CSV's towers are in the mission itself), and
+    without `timing.start` (the wall clock of t = 0, which only the emitted files read)."""
+    return dataclasses.replace(
+        mission,
+        events=(),
+        description="",
+        source_file="",
+        source_sha256="",
+        inputs=(),
+        timing=dataclasses.replace(mission.timing, start=None),
+    )
 
 
 def stage_assign(s: BuildState, ctx: BuildContext) -> BuildState:

@@ -29,15 +29,21 @@ def _library_versions() -> str:
     return ";".join(out)
 
 
-@cache
-def code_version() -> str:
-    """The hex sha256 naming this missionc's code and arithmetic (see the module docstring)."""
-    root = Path(__file__).resolve().parents[1]
+def source_digest(root: Path) -> str:
+    """The hex sha256 of the `.py` and `.lark` files below `root`, by relative path: the
+    package's version, its firmware profiles, every stage's code."""
     h = hashlib.sha256()
     for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".lark")):
         rel = path.relative_to(root).as_posix().encode()
         body = path.read_bytes()
         h.update(len(rel).to_bytes(4, "little") + rel + len(body).to_bytes(8, "little") + body)
+    return h.hexdigest()
+
+
+@cache
+def code_version() -> str:
+    """The hex sha256 naming this missionc's code and arithmetic (see the module docstring)."""
     env = f"{_library_versions()};python={sys.version};machine={platform.machine()}"
+    h = hashlib.sha256(source_digest(Path(__file__).resolve().parents[1]).encode())
     h.update(env.encode())
     return h.hexdigest()
