@@ -21,7 +21,7 @@ import click
 
 from missionc import __version__
 from missionc.cache import Cache
-from missionc.check.mission_file import load_mission, read_source
+from missionc.check.mission_file import load_mission, named_inputs, read_source
 from missionc.diagnostics import Diagnostic, MissionError
 from missionc.ir.dump import dump_ir
 from missionc.ir.mission import Mission
@@ -141,17 +141,20 @@ class BuildResult:
 @dataclass(frozen=True)
 class Source:
     """A mission file read where the build was asked for (a cluster's client): the path as
-    given (diagnostics and artefacts name it so), its absolute path and its text."""
+    given (diagnostics and artefacts name it so), its absolute path, its text and the files
+    it names (a tower CSV), by their path relative to its folder."""
 
     path: str
     resolved: str
     text: str
+    inputs: Mapping[str, bytes] = field(default_factory=dict)
 
 
 def read_mission_source(path: str | Path) -> Source:
-    """The `Source` of a mission file (MC105 when it cannot be read as UTF-8)."""
+    """The `Source` of a mission file and of the files it names (MC105 when it cannot be
+    read as UTF-8; any other problem is found again, and reported, by its build)."""
     text, _sha = read_source(path)
-    return Source(str(path), str(Path(path).resolve()), text)
+    return Source(str(path), str(Path(path).resolve()), text, named_inputs(path, text))
 
 
 def _event_replans(
@@ -336,6 +339,7 @@ def build(
         jobs=jobs,
         cache=cache,
         source_text=source.text if source is not None else None,
+        source_inputs=dict(source.inputs) if source is not None else {},
     )
     if done is not None:
         ctx.done = done

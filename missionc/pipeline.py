@@ -62,8 +62,8 @@ class BuildContext:
     """Options, the progress callbacks (`progress` when a stage starts; `done` when it ends,
     with its wall time and what it made, e.g. `7 sorties, optimal`), the wall time of each
     stage (build_results.json); the worker processes (`jobs`), the build cache (None: no
-    cache) and the mission file's text when it was read elsewhere (by the client of a
-    cluster: `source_text`)."""
+    cache) and the mission file's text and the files it names when they were read elsewhere
+    (by the client of a cluster: `source_text`, `source_inputs`)."""
 
     options: BuildOptions = BuildOptions()
     progress: Callable[[str], None] = lambda _msg: None
@@ -73,6 +73,7 @@ class BuildContext:
     cache: Cache | None = None
     workers: Workers = SERIAL
     source_text: str | None = None
+    source_inputs: dict[str, bytes] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -93,12 +94,13 @@ def _need(value: Any, what: str) -> Any:
 
 
 def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.check.mission_file import load_mission, load_mission_text
+    from missionc.check.mission_file import SuppliedInputs, load_mission, load_mission_text
 
     if ctx.source_text is None:
         mission = load_mission(s.source)
     else:
-        mission = load_mission_text(ctx.source_text, str(s.source))
+        inputs = SuppliedInputs(str(s.source), ctx.source_inputs)
+        mission = load_mission_text(ctx.source_text, str(s.source), read_input=inputs)
     o = ctx.options
     if o.assign_time_limit is not None or o.assign_gap is not None or o.formulation is not None:
         solver = dataclasses.replace(

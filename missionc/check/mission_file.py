@@ -71,6 +71,31 @@ class _Inputs:
         return str(path), data
 
 
+class SuppliedInputs:
+    """Serves the files a mission file names from bytes read elsewhere (by the client of a
+    cluster), under the paths `_Inputs` would show them; a file not supplied is an OSError."""
+
+    def __init__(self, mission_file: str, files: Mapping[str, bytes]) -> None:
+        self.folder = PurePath(mission_file).parent
+        self.files = dict(files)
+
+    def __call__(self, ref: str) -> tuple[str, bytes]:
+        if ref not in self.files:
+            raise FileNotFoundError(2, "not sent with the mission file")
+        return str(Path(self.folder) / ref), self.files[ref]
+
+
+def named_inputs(path: str | Path, text: str) -> dict[str, bytes]:
+    """The files the mission file at `path` (its `text`) names, read here by their path
+    relative to its folder; those read before a mission that does not load stopped."""
+    inputs = _Inputs(str(path))
+    try:
+        load_mission_text(text, str(path), None, inputs)
+    except MissionError:
+        pass
+    return dict(inputs.read)
+
+
 def load_mission_text(
     text: str,
     file: str,

@@ -1,7 +1,9 @@
-"""Many missions on a Dask LocalCluster: the bytes of serial builds, progress per mission."""
+"""Many missions on a Dask LocalCluster: the bytes of serial builds (a tower CSV sent with its
+mission), progress per mission, failures as diagnostics."""
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -9,10 +11,11 @@ from typing import Any
 import pytest
 from scale_cases import TWO_STATIONS, artefacts, tiny_line
 
-from missionc import api
+from missionc import api, cluster
 from missionc.pipeline import BuildOptions
 
-cluster = pytest.importorskip("missionc.cluster")
+pytest.importorskip("distributed")
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -29,10 +32,20 @@ def client() -> Iterator[Any]:
         yield c
 
 
+def _surveyed(folder: Path) -> Path:
+    """The surveyed line (towers in a CSV beside it) in `folder`, with diverters every 70 m
+    instead of 25 m (6 instead of 16), to keep the test short."""
+    shutil.copy(ROOT / "fixtures" / "line_geo_towers.csv", folder / "line_geo_towers.csv")
+    text = (ROOT / "fixtures" / "line_geo.yaml").read_text()
+    assert text.count("spacing: 25 m") == 1
+    (folder / "line_geo.yaml").write_text(text.replace("spacing: 25 m", "spacing: 70 m"))
+    return folder / "line_geo.yaml"
+
+
 def test_three_missions_on_a_local_cluster_give_the_bytes_of_serial_builds(
     tmp_path: Path, client: Any
 ) -> None:
-    sources = [TWO_STATIONS, tiny_line(tmp_path, 2), tiny_line(tmp_path, 3, length=70)]
+    sources = [TWO_STATIONS, tiny_line(tmp_path, 2), _surveyed(tmp_path)]
     serial = [api.build(s, tmp_path / "serial").folder for s in sources]
     tasks = [
         cluster.MissionTask(
@@ -43,6 +56,8 @@ def test_three_missions_on_a_local_cluster_give_the_bytes_of_serial_builds(
         )
         for s in sources
     ]
+    # the client sent the tower CSV with the mission: the workers need no copy of it
+    (tmp_path / "line_geo_towers.csv").unlink()
     events: list[tuple[str, str]] = []
     results = cluster.build_many(tasks, client=client, progress=lambda m, s: events.append((m, s)))
     assert [r.folder for r in results] == [tmp_path / "cluster" / f.name for f in serial]
