@@ -80,7 +80,10 @@ def test_failed_build_leaves_previous_output_untouched(mockup_build: Path, tmp_p
     assert r.returncode == 1, r.stdout + r.stderr
     assert "error[MC" in r.stderr and "Traceback" not in r.stderr
     assert _files(out / "paper_mockup") == before
-    assert sorted(p.name for p in out.iterdir()) == ["paper_mockup"]
+    # beside it only the build cache, with the stages that ran as whole entries
+    assert sorted(p.name for p in out.iterdir()) == [".missionc-cache", "paper_mockup"]
+    cached = [p for p in (out / ".missionc-cache").rglob("*") if p.is_file()]
+    assert cached and all(p.suffix == ".entry" for p in cached)
 
 
 def test_invalid_mission_exits_1_and_writes_nothing(tmp_path: Path) -> None:
