@@ -9,13 +9,15 @@ average and the summed memory of the build's process tree every second. In one r
 - `cold`: `--jobs 2` with an empty cache;
 - `warm`: the same again, nothing changed;
 - `edit`: the last tower moved 2 m across the line (the diverters of one span move), with
-  the warm cache, against `edit-clean`, the edited file built with `--jobs 2 --no-cache`;
+  the warm cache, against `edit-clean`, the edited file built with `--jobs 2 --no-cache`
+  (a build that fails is reported with its diagnostic);
 - `many-serial` / `many-dask`: several generated one-span lines, one after the other, and
   side by side on a local Dask cluster of two workers (`--jobs 2`).
 
 Each pair that must give the same bytes is compared file by file (all but build_results.json).
-Writes bench/results/scale.json and scale.md. `python -m bench.bench_scale [line|many]` runs
-one part.
+The lines: `fixtures/line_10span.yaml` (`line`) and a generated four-span line of six drones
+(`generated`). Writes bench/results/scale.json and scale.md. `python -m bench.bench_scale
+[line|generated|many]` runs those parts only.
 """
 
 from __future__ import annotations
@@ -140,29 +142,57 @@ def _same(a: Path, b: Path) -> bool:
     return _artefacts(a) == _artefacts(b)
 
 
-def bench_line(work: Path) -> dict[str, Any]:
-    """The ten-span fixture: serial baseline, cold and warm cache, a one-span edit."""
+GENERATED = LineScenario(spans=4, drones=6, capacity=5, stations=3, seed=1)
+GENERATED_TOWER = "{name: tw05, position: [1172.9, 54.6]"
+GENERATED_TOWER_MOVED = "{name: tw05, position: [1172.9, 56.6]"
+
+
+def _try_build(name: str, src: Path, out: Path, *flags: str) -> dict[str, Any]:
+    """`_build`, or the row of a build that failed (its first diagnostic line)."""
+    try:
+        return _build(name, src, out, *flags)
+    except RuntimeError as exc:
+        first = next((ln for ln in str(exc).splitlines() if "error[" in ln), str(exc)[:200])
+        print(f"  {name}: failed: {first}", flush=True)
+        return {"case": name, "failed": first.split("error", 1)[-1]}
+
+
+def bench_line(work: Path, src: Path, old: str, new: str) -> dict[str, Any]:
+    """One line: serial baseline, cold and warm cache, one tower moved 2 m (cached against
+    clean)."""
     cache = work / "cache"
     rows = [
-        _build("serial", FIXTURE, work / "serial", "--jobs", "1", "--no-cache"),
-        _build("cold", FIXTURE, work / "cold", "--jobs", "2", "--cache", str(cache)),
-        _build("warm", FIXTURE, work / "warm", "--jobs", "2", "--cache", str(cache)),
+        _build("serial", src, work / "serial", "--jobs", "1", "--no-cache"),
+        _build("cold", src, work / "cold", "--jobs", "2", "--cache", str(cache)),
+        _build("warm", src, work / "warm", "--jobs", "2", "--cache", str(cache)),
     ]
-    edited = work / "edited" / FIXTURE.name
+    edited = work / "edited" / src.name
     edited.parent.mkdir()
-    text = FIXTURE.read_text()
-    assert text.count(LAST_TOWER) == 1
-    edited.write_text(text.replace(LAST_TOWER, LAST_TOWER_MOVED))
-    rows.append(_build("edit", edited, work / "edit", "--jobs", "2", "--cache", str(cache)))
-    rows.append(_build("edit-clean", edited, work / "edit-clean", "--jobs", "2", "--no-cache"))
-    name = FIXTURE.stem
+    text = src.read_text()
+    assert text.count(old) == 1
+    edited.write_text(text.replace(old, new))
+    rows.append(_try_build("edit", edited, work / "edit", "--jobs", "2", "--cache", str(cache)))
+    rows.append(_try_build("edit-clean", edited, work / "edit-clean", "--jobs", "2", "--no-cache"))
+    name = src.stem
     same = {
         "cold = serial": _same(work / "cold" / name, work / "serial" / name),
         "warm = serial": _same(work / "warm" / name, work / "serial" / name),
-        "edit = edit-clean": _same(work / "edit" / name, work / "edit-clean" / name),
-        "edit != serial": not _same(work / "edit" / name, work / "serial" / name),
     }
-    return {"rows": rows, "same_bytes": same}
+    if not any("failed" in r for r in rows):
+        same["edit = edit-clean"] = _same(work / "edit" / name, work / "edit-clean" / name)
+        same["edit != serial"] = not _same(work / "edit" / name, work / "serial" / name)
+    return {"source": src.name, "rows": rows, "same_bytes": same}
+
+
+def bench_fixture(work: Path) -> dict[str, Any]:
+    return bench_line(work, FIXTURE, LAST_TOWER, LAST_TOWER_MOVED)
+
+
+def bench_generated(work: Path) -> dict[str, Any]:
+    g = line_mission(GENERATED)
+    src = work / f"{g.name}.yaml"
+    src.write_text(g.text)
+    return bench_line(work, src, GENERATED_TOWER, GENERATED_TOWER_MOVED)
 
 
 MANY = [LineScenario(spans=1, drones=2, capacity=4, seed=s, span_length=250.0) for s in (1, 2, 3)]
@@ -197,6 +227,9 @@ def _table(rows: list[dict[str, Any]]) -> list[str]:
     head = "| case | wall s | CPU s | load (mean/max) | peak RSS MB | tree MB | "
     out = [head + " | ".join(stages) + " | cache hits |", "|" + "---|" * (7 + len(stages))]
     for r in rows:
+        if "failed" in r:
+            out.append(f"| {r['case']} | failed: {r['failed']} |" + " |" * (6 + len(stages)))
+            continue
         t = r.get("timings_s", {})
         hits = r.get("cache") or {}
         hit = ", ".join(f"{k} {v}" for k, v in (hits.get("hits") or {}).items()) or "–"
@@ -214,23 +247,32 @@ def _table(rows: list[dict[str, Any]]) -> list[str]:
     return out
 
 
+def _line_markdown(line: dict[str, Any]) -> list[str]:
+    by = {r["case"]: r for r in line["rows"]}
+
+    def ratio(a: str, b: str) -> str:
+        ok = a in by and b in by and "wall_s" in by[a] and "wall_s" in by[b]
+        return f"{by[a]['wall_s'] / by[b]['wall_s']:.2f}" if ok else "–"
+
+    same = ", ".join(f"{k}: {v}" for k, v in line["same_bytes"].items())
+    return [
+        f"## {line['source']}",
+        "",
+        *_table(line["rows"]),
+        "",
+        f"Ratios (one run): serial / cold {ratio('serial', 'cold')}, serial / warm "
+        f"{ratio('serial', 'warm')}, edit-clean / edit {ratio('edit-clean', 'edit')}.",
+        "",
+        f"Same bytes: {same}.",
+        "",
+    ]
+
+
 def _markdown(data: dict[str, Any]) -> str:
     lines = ["# Scale benchmark", "", f"Run `python -m bench.bench_scale` on {data['host']}.", ""]
-    if "line" in data:
-        line = data["line"]
-        by = {r["case"]: r for r in line["rows"]}
-        lines += [f"## {FIXTURE.name}", "", *_table(line["rows"]), ""]
-        lines.append(
-            "Ratios (one run): serial / cold "
-            f"{by['serial']['wall_s'] / by['cold']['wall_s']:.2f}, serial / warm "
-            f"{by['serial']['wall_s'] / by['warm']['wall_s']:.1f}, edit-clean / edit "
-            f"{by['edit-clean']['wall_s'] / by['edit']['wall_s']:.2f}."
-        )
-        lines += [
-            "",
-            "Same bytes: " + ", ".join(f"{k}: {v}" for k, v in line["same_bytes"].items()),
-        ]
-        lines.append("")
+    for part in ("line", "generated"):
+        if part in data:
+            lines += _line_markdown(data[part])
     if "many" in data:
         many = data["many"]
         by = {r["case"]: r for r in many["rows"]}
@@ -250,14 +292,18 @@ def _markdown(data: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def main(parts: tuple[str, ...] = ("line", "many")) -> None:
+PARTS = {"line": bench_fixture, "generated": bench_generated}
+
+
+def main(parts: tuple[str, ...] = ("line", "generated", "many")) -> None:
     RESULTS.mkdir(exist_ok=True)
     data: dict[str, Any] = {"host": f"{os.cpu_count()} cores, load at start {os.getloadavg()}"}
     with tempfile.TemporaryDirectory(prefix="missionc-bench-scale-") as tmp:
         work = Path(tmp)
-        if "line" in parts:
-            (work / "line").mkdir()
-            data["line"] = bench_line(work / "line")
+        for part, fn in PARTS.items():
+            if part in parts:
+                (work / part).mkdir()
+                data[part] = fn(work / part)
         if "many" in parts:
             (work / "many").mkdir()
             data["many"] = bench_many(work / "many")
@@ -268,4 +314,4 @@ def main(parts: tuple[str, ...] = ("line", "many")) -> None:
 
 
 if __name__ == "__main__":
-    main(tuple(sys.argv[1:]) or ("line", "many"))
+    main(tuple(sys.argv[1:]) or ("line", "generated", "many"))
