@@ -63,7 +63,8 @@ def assign_options(fn: F) -> F:
 def _print_diagnostics(
     diags: Sequence[Diagnostic], fmt: str, texts: Mapping[str, str] | None = None
 ) -> None:
-    """Render `diags`; `texts` gives the text of pseudo-files (a command-line event)."""
+    """Render `diags`, quoting lines of `texts` only (file → text: what the loader parsed,
+    or a command-line event); no file is opened to quote it."""
     if not diags:
         return
     if fmt == "json":
@@ -71,14 +72,7 @@ def _print_diagnostics(
     elif fmt == "github":
         click.echo(render_github(diags))
     else:
-        sources: dict[str, str] = dict(texts or {})
-        for d in diags:
-            if d.span and d.span.file not in sources:
-                try:
-                    sources[d.span.file] = Path(d.span.file).read_text(encoding="utf-8")
-                except (OSError, UnicodeDecodeError):
-                    pass
-        click.echo(render_human(diags, sources), err=True)
+        click.echo(render_human(diags, texts or {}), err=True)
 
 
 def _run(fmt: str, fn: Callable[[], int], texts: Mapping[str, str] | None = None) -> None:
@@ -86,7 +80,7 @@ def _run(fmt: str, fn: Callable[[], int], texts: Mapping[str, str] | None = None
     try:
         code = fn()
     except MissionError as exc:
-        _print_diagnostics(exc.diagnostics, fmt, texts)
+        _print_diagnostics(exc.diagnostics, fmt, {**exc.sources, **(texts or {})})
         n = sum(1 for d in exc.diagnostics if d.severity.value == "error")
         if fmt == "human":
             click.echo(f"{n} error(s)", err=True)
@@ -125,11 +119,13 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
 
     def body() -> int:
         errors: list[Diagnostic] = []
+        sources: dict[str, str] = {}
         for f in files:
             try:
                 result = api.check(f)
             except MissionError as exc:
                 errors.extend(exc.diagnostics)
+                sources.update(exc.sources)
                 continue
             _print_diagnostics(result.warnings, fmt)
             if not wanted and fmt == "json":
@@ -139,7 +135,7 @@ def check(files: tuple[str, ...], emit_ir: str, fmt: str) -> None:
             for kind in wanted:
                 sys.stdout.write(api.emit_ir(result.mission, kind))
         if errors:
-            raise MissionError(errors)
+            raise MissionError(errors, sources)
         return 0
 
     _run(fmt, body)
@@ -190,18 +186,21 @@ def _on_cluster(
     cache: str | None,
     scheduler: str | None,
     jobs: int,
-) -> tuple[list[api.BuildResult], list[Diagnostic]]:
-    """Build `files` on a Dask cluster (`missionc.cluster`): the results and diagnostics."""
+) -> tuple[list[api.BuildResult], list[Diagnostic], dict[str, str]]:
+    """Build `files` on a Dask cluster (`missionc.cluster`): the results, the diagnostics
+    and the texts they may quote."""
     from missionc import cluster
 
     results: list[api.BuildResult] = []
     errors: list[Diagnostic] = []
+    sources: dict[str, str] = {}
     tasks = []
     for f in files:
         try:
             source = api.read_mission_source(f)
         except MissionError as exc:
             errors.extend(exc.diagnostics)
+            sources.update(exc.sources)
             continue
         tasks.append(cluster.MissionTask(source, out, options, emit, contingencies, cache))
 
@@ -213,9 +212,10 @@ def _on_cluster(
     ):
         if isinstance(r, cluster.Failed):
             errors.extend(r.diagnostics)
+            sources.update(r.sources)
         else:
             results.append(r)
-    return results, errors
+    return results, errors, sources
 
 
 @main.command()
@@ -329,8 +329,9 @@ def build(
         ]
         results: list[api.BuildResult] = []
         errors: list[Diagnostic] = []
+        sources: dict[str, str] = {}
         if on_cluster:
-            outcomes, errors = _on_cluster(
+            outcomes, errors, sources = _on_cluster(
                 files, out, options, emit, check_only, depth_or_none, cache, scheduler, jobs
             )
         else:
@@ -340,6 +341,7 @@ def build(
                     outcomes.append(_build_one(a))
                 except MissionError as exc:
                     errors.extend(exc.diagnostics)
+                    sources.update(exc.sources)
         results.extend(outcomes)
         if fmt == "json":
             stale = any(r.stale for r in results)
@@ -377,7 +379,7 @@ def build(
                 click.echo(f"{r.mission}: contingencies (drone lost at a sortie boundary)")
                 click.echo(r.contingencies)
         if errors:
-            raise MissionError(errors)
+            raise MissionError(errors, sources)
         return 1 if stale else 0
 
     _run(fmt, body)

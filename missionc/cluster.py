@@ -18,8 +18,8 @@ client passes to `progress(mission, line)`; the client adds `done` or `failed` p
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -46,9 +46,11 @@ class MissionTask:
 
 @dataclass(frozen=True)
 class Failed:
-    """A mission whose build stopped with diagnostics (sent back as data: they pickle)."""
+    """A mission whose build stopped with diagnostics and the texts they may quote (sent
+    back as data: they pickle)."""
 
     diagnostics: tuple[Diagnostic, ...]
+    sources: Mapping[str, str] = field(default_factory=dict)
 
 
 def _report(mission: str, stage: str) -> None:
@@ -82,7 +84,7 @@ def run_task(task: MissionTask) -> api.BuildResult | Failed:
             deliver=False,
         )
     except MissionError as exc:
-        return Failed(exc.diagnostics)
+        return Failed(exc.diagnostics, dict(exc.sources))
 
 
 def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:

@@ -44,6 +44,7 @@ from missionc.ir.verdict import Verdict
 from missionc.workers import SERIAL, Workers
 
 if TYPE_CHECKING:
+    from missionc.check.inputs import StoredSource
     from missionc.emit import Emission
 
 
@@ -79,6 +80,8 @@ class BuildContext:
 @dataclass(frozen=True)
 class BuildState:
     source: Path
+    stored: StoredSource | None = None
+    """The copy of the files the mission was loaded from, for the build folder's source/."""
     mission: Mission | None = None
     spec: Spec | None = None
     plan: Plan | None = None
@@ -94,13 +97,11 @@ def _need(value: Any, what: str) -> Any:
 
 
 def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
-    from missionc.check.mission_file import SuppliedInputs, load_mission, load_mission_text
+    from missionc.check.mission_file import load_mission_files
 
-    if ctx.source_text is None:
-        mission = load_mission(s.source)
-    else:
-        inputs = SuppliedInputs(str(s.source), ctx.source_inputs)
-        mission = load_mission_text(ctx.source_text, str(s.source), read_input=inputs)
+    supplied = None if ctx.source_text is None else ctx.source_inputs
+    loaded = load_mission_files(s.source, supplied)
+    mission = loaded.mission
     o = ctx.options
     if o.assign_time_limit is not None or o.assign_gap is not None or o.formulation is not None:
         solver = dataclasses.replace(
@@ -112,7 +113,7 @@ def stage_load(s: BuildState, ctx: BuildContext) -> BuildState:
             formulation=o.formulation or mission.solver.formulation,
         )
         mission = dataclasses.replace(mission, solver=solver)
-    return dataclasses.replace(s, mission=mission)
+    return dataclasses.replace(s, mission=mission, stored=loaded.stored)
 
 
 def stage_lower(s: BuildState, ctx: BuildContext) -> BuildState:

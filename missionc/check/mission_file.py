@@ -1,116 +1,94 @@
 """Loading a mission file: bytes → YAML with positions → schema → resolved Mission IR.
 
-Input: a path (or text and a display name). Output: a `Mission` (and with
-`load_mission_files`, the bytes of every file read for it: the mission file and a tower CSV
-it names, which a build folder can keep); or a `MissionError` whose diagnostics (MC1xx for
-syntax and shape, MC2xx for meaning) point at file:line:col, in the mission file or in the
-CSV.
+Input: a path (or text and a display name, or the `Inputs` to read it from). Output: a
+`Mission` (and with `load_mission_files`, every file read for it: the mission file and a
+tower CSV it names, which the build copies into its folder); or a `MissionError` whose
+diagnostics (MC1xx for syntax and shape, MC2xx for meaning) point at file:line:col in the
+mission file or the CSV, at most `limits.MAX_DIAGNOSTICS` of them (a note counts the rest),
+and whose `sources` hold the text of those files, the only text diagnostics may quote.
 """
 
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path, PurePath
+from pathlib import Path
 
+from missionc.check import buildable
+from missionc.check.inputs import (
+    FileInputs,
+    Inputs,
+    StoredSource,
+    SuppliedInputs,
+    decode,
+    source_files,
+)
 from missionc.check.resolve import resolve
-from missionc.diagnostics import DiagnosticSink, MissionError
+from missionc.diagnostics import Diagnostic, DiagnosticSink, MissionError, Severity
 from missionc.ir.mission import Mission
 from missionc.ir.span import Span
-from missionc.syntax import formula_parser
+from missionc.syntax import formula_parser, limits
 from missionc.syntax.schema import validate
 from missionc.syntax.yaml_source import load_yaml
 
 
 def read_source(path: str | Path) -> tuple[str, str]:
-    """(text, sha256 of the bytes) of a mission file; MC105 if unreadable or not UTF-8."""
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        sink = DiagnosticSink()
-        sink.error("MC105", f"cannot read {p}: {exc.strerror}", None, hint="check the path")
-        raise MissionError(sink.items) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        col = exc.start - (raw.rfind(b"\n", 0, exc.start) + 1) + 1
-        sink = DiagnosticSink()
-        sink.error(
-            "MC105",
-            "the mission file is not valid UTF-8",
-            Span(str(p), line, col),
-            hint="save the file as UTF-8",
+    """(text, sha256 of the bytes) of a mission file; MC105 if unreadable, not a regular file
+    or not UTF-8, MC107 if larger than `limits.MAX_FILE_BYTES`."""
+    inputs = FileInputs(path)
+    raw = inputs.read(inputs.mission_rel)
+    return decode(inputs, inputs.mission_rel, raw), hashlib.sha256(raw).hexdigest()
+
+
+def _capped(diagnostics: tuple[Diagnostic, ...], file: str) -> list[Diagnostic]:
+    """The first `MAX_DIAGNOSTICS` diagnostics (in file order) and a note counting the rest."""
+    if len(diagnostics) <= limits.MAX_DIAGNOSTICS:
+        return list(diagnostics)
+    rest = len(diagnostics) - limits.MAX_DIAGNOSTICS
+    kept = list(diagnostics[: limits.MAX_DIAGNOSTICS])
+    last = kept[-1].span or Span(file, 1, 1)
+    kept.append(
+        Diagnostic(
+            "MC107",
+            f"{rest} more diagnostic(s) not shown",
+            last,
+            "fix the ones above first",
+            Severity.NOTE,
         )
-        raise MissionError(sink.items) from None
-    return text, hashlib.sha256(raw).hexdigest()
+    )
+    return kept
 
 
-@dataclass(frozen=True)
-class LoadedMission:
-    """A mission and every file the loader read for it: the mission file and the files it
-    names (a tower CSV), by path relative to the mission file's folder, with their bytes."""
-
-    mission: Mission
-    files: Mapping[str, bytes]
-
-
-class _Inputs:
-    """Reads the files a mission file names, relative to its folder, and keeps their bytes."""
-
-    def __init__(self, mission_file: str) -> None:
-        self.folder = PurePath(mission_file).parent
-        self.read: dict[str, bytes] = {}
-
-    def __call__(self, ref: str) -> tuple[str, bytes]:
-        path = Path(self.folder) / ref
-        data = path.read_bytes()
-        self.read[ref] = data
-        return str(path), data
-
-
-class SuppliedInputs:
-    """Serves the files a mission file names from bytes read elsewhere (by the client of a
-    cluster), under the paths `_Inputs` would show them; a file not supplied is an OSError."""
-
-    def __init__(self, mission_file: str, files: Mapping[str, bytes]) -> None:
-        self.folder = PurePath(mission_file).parent
-        self.files = dict(files)
-
-    def __call__(self, ref: str) -> tuple[str, bytes]:
-        if ref not in self.files:
-            raise FileNotFoundError(2, "not sent with the mission file")
-        return str(Path(self.folder) / ref), self.files[ref]
-
-
-def named_inputs(path: str | Path, text: str) -> dict[str, bytes]:
-    """The files the mission file at `path` (its `text`) names, read here by their path
-    relative to its folder; those read before a mission that does not load stopped."""
-    inputs = _Inputs(str(path))
-    try:
-        load_mission_text(text, str(path), None, inputs)
-    except MissionError:
-        pass
-    return dict(inputs.read)
-
-
-def load_mission_text(
-    text: str,
-    file: str,
-    sha256: str | None = None,
-    read_input: Callable[[str], tuple[str, bytes]] | None = None,
-) -> Mission:
-    """Parse, validate and resolve mission text; `file` names it in diagnostics and
-    `read_input` reads the files it names (relative to its folder; none by default)."""
-    if sha256 is None:
-        sha256 = hashlib.sha256(text.encode("utf-8")).hexdigest()
+def _not_text(text: str, file: str) -> None:
+    size = len(text.encode("utf-8", errors="surrogatepass"))
+    if size > limits.MAX_FILE_BYTES:
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC107",
+                    f"the mission file is {size:,} bytes, more than the "
+                    f"{limits.MAX_FILE_BYTES:,} a mission file may have",
+                    Span(file, 1, 1),
+                    "is this the mission file? A mission file is a few kilobytes",
+                )
+            ]
+        )
     if "\x00" in text:
-        sink = DiagnosticSink()
         line = text[: text.index("\x00")].count("\n") + 1
-        sink.error("MC101", "the mission file contains a NUL character", Span(file, line, 1))
-        raise MissionError(sink.items)
+        raise MissionError(
+            [
+                Diagnostic(
+                    "MC101",
+                    "the mission file contains a NUL character",
+                    Span(file, line, 1),
+                    "is this a text file? Save the mission as UTF-8 text",
+                )
+            ]
+        )
+
+
+def _load(text: str, file: str, sha256: str, inputs: Inputs | None) -> Mission:
     data, smap = load_yaml(text, file)
     if not isinstance(data, dict):
         sink = DiagnosticSink()
@@ -121,26 +99,88 @@ def load_mission_text(
             hint="start with `mission: <name>`",
         )
         raise MissionError(sink.items)
-    problems = validate(data, smap)
+    problems = validate(data, smap) or buildable.before_resolve(data, smap)
     if problems:
         raise MissionError(problems)
-    return resolve(
+    mission = resolve(
         data,
         smap,
         sha256,
         formula_parser.parse_formula,
         formula_parser.check_formula,
-        read_input,
+        inputs=inputs,
     )
+    problems = buildable.after_resolve(mission, smap)
+    if problems:
+        raise MissionError(problems)
+    return mission
 
 
-def load_mission_files(path: str | Path) -> LoadedMission:
-    """Load and check the mission file at `path`, and keep every file read for it."""
-    text, sha = read_source(path)
-    inputs = _Inputs(str(path))
-    mission = load_mission_text(text, str(path), sha, inputs)
-    files = {Path(path).name: text.encode("utf-8"), **inputs.read}
-    return LoadedMission(mission, files)
+def load_mission_text(
+    text: str, file: str, sha256: str | None = None, inputs: Inputs | None = None
+) -> Mission:
+    """Parse, validate and resolve mission text; `file` names it in diagnostics, `inputs`
+    reads the files it names (none without it)."""
+    if sha256 is None:
+        sha256 = hashlib.sha256(text.encode("utf-8", errors="surrogatepass")).hexdigest()
+    _not_text(text, file)  # not text to quote: no source in its diagnostics
+    try:
+        return _load(text, file, sha256, inputs)
+    except MissionError as exc:
+        raise MissionError(_capped(exc.diagnostics, file), _sources(text, file, inputs)) from None
+
+
+def _sources(text: str, file: str, inputs: Inputs | None) -> dict[str, str]:
+    """The texts diagnostics may quote: the mission file's and those of the files it names
+    that were read (a tower CSV), under the names their spans use."""
+    out = {file: text}
+    if inputs is not None:
+        for f in inputs.files:
+            if f.path != inputs.mission_rel:
+                out[inputs.where(f.path)] = f.data.decode("utf-8", errors="replace")
+    return out
+
+
+def load_inputs(inputs: Inputs) -> Mission:
+    """Load the mission whose files `inputs` reads (the mission file first)."""
+    raw = inputs.read(inputs.mission_rel)
+    text = decode(inputs, inputs.mission_rel, raw)
+    return load_mission_text(text, inputs.mission_name, hashlib.sha256(raw).hexdigest(), inputs)
+
+
+@dataclass(frozen=True)
+class LoadedMission:
+    """A mission and every file the loader read for it: `files`, the mission file and the
+    files it names (a tower CSV) by path relative to the mission file's folder, with their
+    bytes; `stored`, their copy for the build folder's source/."""
+
+    mission: Mission
+    files: Mapping[str, bytes]
+    stored: StoredSource
+
+
+def load_mission_files(
+    path: str | Path, supplied: Mapping[str, bytes] | None = None
+) -> LoadedMission:
+    """Load and check the mission file at `path`, and keep every file read for it; with
+    `supplied`, the files were read elsewhere (by the client of a cluster) and are served
+    from these bytes, by path relative to the mission file's folder."""
+    inputs = FileInputs(path) if supplied is None else SuppliedInputs(path, supplied)
+    mission = load_inputs(inputs)
+    files = {f.path: f.data for f in inputs.files}
+    return LoadedMission(mission, files, source_files(inputs))
+
+
+def read_inputs(path: str | Path) -> dict[str, bytes]:
+    """The bytes of the mission file at `path` and of the files it names, by path relative
+    to its folder, as far as they could be read: a mission that does not load stops the
+    reading there (its build reports why)."""
+    inputs = FileInputs(path)
+    try:
+        load_inputs(inputs)
+    except MissionError:
+        pass
+    return {f.path: f.data for f in inputs.files}
 
 
 def load_mission(path: str | Path) -> Mission:

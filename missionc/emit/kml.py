@@ -22,6 +22,7 @@ STYLES = {
     "obstacle": ("ff3333cc", "553333cc", 1.5),
     "tower": ("ff555555", "00ffffff", 2.0),
     "wire": ("ff111111", "00ffffff", 2.0),
+    "conductor": ("ff1a1ab3", "00ffffff", 2.0),
     "station": ("ffe08030", "55e08030", 2.0),
     "target": ("ff33cc33", "00ffffff", 1.0),
     "autopilot_path": ("ff00ccff", "00ffffff", 3.0),

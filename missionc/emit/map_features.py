@@ -2,9 +2,10 @@
 targets and every sortie's autopilot path.
 
 Input: the Mission, the Plan and the built sorties. Output: `MapFeature`s in a fixed order
-(workspace, obstacles the file lists, towers, wires, stations, targets, then the paths by
-drone and sortie), each a point, a line or a closed ring of (lat_e7, lon_e7, altitude above
-mean sea level), with its properties; `map.geojson` and `map.kml` are written from them.
+(workspace, obstacles the file lists, towers, shield wires (`wire`) and phase conductors
+(`conductor`), stations, targets, then the paths by drone and sortie), each a point, a line
+or a closed ring of (lat_e7, lon_e7, altitude above mean sea level), with its properties;
+`map.geojson` and `map.kml` are written from them.
 Times are seconds on the mission clock and, with `timing.start`, wall-clock times too.
 """
 
@@ -88,7 +89,8 @@ def _line_features(mission: Mission) -> list[MapFeature]:
         )
         out.append(MapFeature("tower", tw.name, "Point", _coords(mission, [tw.base]), props))
     for w in mission.powerline.wires:
-        out.append(MapFeature("wire", w.name, "LineString", _coords(mission, list(w.points)), ()))
+        kind = "conductor" if w.phase else "wire"
+        out.append(MapFeature(kind, w.name, "LineString", _coords(mission, list(w.points)), ()))
     return out
 
 

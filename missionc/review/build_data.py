@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.diagnostics import Diagnostic, MissionError
+from missionc.emit.scene import quaternion_matrix
 from missionc.ir.plan import Plan
 from missionc.ir.trajectory import Trajectory
 from missionc.review.build_files import SubFiles, sub_builds
@@ -49,10 +50,13 @@ def not_a_build(where: str, problem: str) -> MissionError:
 
 @dataclass(frozen=True, slots=True)
 class Box2:
-    """An axis-aligned box of the scene: lower and upper corner (east, north, up)."""
+    """An axis-aligned box of the scene: lower and upper corner (east, north, up); for a
+    turned cube its bounding box, and `outline` the cube's outline seen from above (the
+    convex hull of its corners, east/north)."""
 
     lo: tuple[float, float, float]
     hi: tuple[float, float, float]
+    outline: tuple[tuple[float, float], ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,11 +91,44 @@ def _json(files: Mapping[str, bytes], rel: str, where: str) -> Any:
         raise not_a_build(where, f"`{rel}` is not JSON ({exc})") from None
 
 
+def _hull(pts: FloatArray) -> tuple[tuple[float, float], ...]:
+    """Convex hull of 2-D points, counter-clockwise (monotone chain)."""
+    ps = sorted({(round(float(x), 9), round(float(y), 9)) for x, y in pts})
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while (
+                len(out) >= 2
+                and (
+                    (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                    - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])
+                )
+                <= 0
+            ):
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(ps), half(ps[::-1])
+    return tuple(lower[:-1] + upper[:-1])
+
+
 def _cube_box(cube: Mapping[str, Any]) -> Box2:
+    """The axis-aligned outline of a cube (of a turned cube: its bounding box and its
+    outline from above)."""
     c, s = cube["pose"]["position"], cube["size"]
-    lo = (c["x"] - s["x"] / 2, c["y"] - s["y"] / 2, c["z"] - s["z"] / 2)
-    hi = (c["x"] + s["x"] / 2, c["y"] + s["y"] / 2, c["z"] + s["z"] / 2)
-    return Box2(lo, hi)
+    q = cube["pose"]["orientation"]
+    m = np.asarray(quaternion_matrix(q), dtype=np.float64)
+    size = np.asarray([s["x"], s["y"], s["z"]], dtype=np.float64)
+    half = np.abs(m) @ size / 2
+    lo = (float(c["x"] - half[0]), float(c["y"] - half[1]), float(c["z"] - half[2]))
+    hi = (float(c["x"] + half[0]), float(c["y"] + half[1]), float(c["z"] + half[2]))
+    if q["w"] == 1.0:
+        return Box2(lo, hi)
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    corners = np.asarray([c["x"], c["y"], c["z"]]) + (signs * size / 2) @ m.T
+    return Box2(lo, hi, _hull(corners[:, :2]))
 
 
 def _points(line: Mapping[str, Any]) -> FloatArray:

@@ -29,13 +29,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from missionc.ir.mission import Box, Mission, Vec3
+from missionc.ir.solid import outside_margin, rotation
 from missionc.ir.stl import OutBox
 from missionc.ir.trajectory import SolverReport
 from missionc.trajectory.box_windows import BoxWindow, DroneWindows, fixed_waypoints, parked_samples
 from missionc.trajectory.clauses import NlpClauses
 from missionc.trajectory.layout import Layout, Rows
 from missionc.trajectory.requirements import add_requirement_rows
-from missionc.trajectory.terms import Terms, face_margins
+from missionc.trajectory.terms import Terms
 from missionc.vehicle.autopilot_path import autopilot_margin
 from missionc.vehicle.primitives import ENERGY_GAIN, VELOCITY_GAIN, delta_bound
 
@@ -206,29 +207,36 @@ def _workspace_rows(
 
 
 def _obstacle_rows(d: _DroneRows, obs: OutBox, faces: IntArray) -> None:
-    """ρ ≤ the outside margin (less tol) of the chosen face of `obs` at the dense samples
-    near it (constants where pinned or parked)."""
+    """ρ ≤ the outside margin (less tol) of the chosen face of `obs` (its exact solid) at the
+    dense samples near it (constants where pinned or parked): on the lower face of axis a,
+    a·p + ρ ≤ lo − tol; on the upper face, a·p − ρ ≥ hi + tol."""
     rows, lay = d.rows, d.lay
+    solid = obs.exact
     idx = np.flatnonzero(faces >= 0)
     if idx.size and idx[0] <= d.pinned_to:
-        out = np.concatenate([np.asarray(obs.box.lo) - d.pad, d.pad - np.asarray(obs.box.hi)])
-        rows.rho_ub = min(rows.rho_ub, float(out.max()) - d.tol)
+        rows.rho_ub = min(rows.rho_ub, float(outside_margin(solid, d.pad[None, :])[0]) - d.tol)
         idx = idx[idx > d.pinned_to]
     if d.still[idx].any():
-        q_pos = d.still_pos[idx[d.still[idx]]]
-        out_m = face_margins(q_pos, obs.box).max(axis=1)
+        out_m = outside_margin(solid, d.still_pos[idx[d.still[idx]]])
         rows.rho_ub = min(rows.rho_ub, float(out_m.min()) - d.tol)
         idx = idx[~d.still[idx]]
     if idx.size == 0:
         return
     f = faces[idx]
     axis, side = f // 2, f % 2
-    cols, vals = lay.sample_rows(d.g, idx, axis)
-    cols = np.concatenate([cols, np.full((idx.size, 1), lay.rho)], axis=1)
-    sign = np.where(side == 0, 1.0, -1.0)  # lo side: p + ρ ≤ lo; hi side: p − ρ ≥ hi
-    vals = np.concatenate([vals, sign[:, None]], axis=1)
-    lo = np.asarray(obs.box.lo)[axis] - d.tol
-    hi = np.asarray(obs.box.hi)[axis] + d.tol
+    rot = rotation(solid)[axis]  # [M, 3]: the face's axis a at each sample
+    parts_c, parts_v = [], []
+    for j in range(3):
+        if not rot[:, j].any():
+            continue
+        cols_j, vals_j = lay.sample_rows(d.g, idx, np.full(idx.size, j))
+        parts_c.append(cols_j)
+        parts_v.append(vals_j * rot[:, j : j + 1])
+    cols = np.concatenate([*parts_c, np.full((idx.size, 1), lay.rho)], axis=1)
+    sign = np.where(side == 0, 1.0, -1.0)  # lo side: a·p + ρ ≤ lo; hi side: a·p − ρ ≥ hi
+    vals = np.concatenate([*parts_v, sign[:, None]], axis=1)
+    lo = np.asarray(solid.lo)[axis] - d.tol
+    hi = np.asarray(solid.hi)[axis] + d.tol
     lb = np.where(side == 0, -INF, hi)
     ub = np.where(side == 0, lo, INF)
     rows.add(cols, vals, lb, ub, f"clearance of `{d.name}` from obstacle `{obs.region}`")
@@ -468,6 +476,13 @@ def _tightest(
     return tuple(tight_labels)
 
 
+def solver_name(mission: Mission, drones: tuple[str, ...]) -> str:
+    """CasADi's name for the NLP of `drones`, made of their indices in the mission: a CasADi
+    name is an identifier without `__`, and a drone's name need not be one (`d__2`)."""
+    index = {d.name: i for i, d in enumerate(mission.drones)}
+    return "nlp_" + "_".join(str(index[d]) for d in drones)
+
+
 def solve_group(
     mission: Mission,
     lay: Layout,
@@ -516,7 +531,9 @@ def solve_group(
     reg = max(mission.objective.energy_weight, 1e-6)
     f = -xm[lay.rho] + reg * ENERGY_GAIN / T**3 * ca.sumsqr(ca.mtimes(var.d_mat, xm))
     opts = _ipopt_options(mission, hessian, max_seconds)
-    solver = ca.nlpsol(name, "ipopt", {"x": xm, "f": f, "g": g_all}, opts)
+    solver = ca.nlpsol(
+        solver_name(mission, lay.drones), "ipopt", {"x": xm, "f": f, "g": g_all}, opts
+    )
     sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg_all, ubg=ubg_all)
     stats = solver.stats()
     xs = np.asarray(sol["x"]).ravel()

@@ -276,7 +276,7 @@ def verdict() -> Verdict:
         sample_period=0.05,
         clauses=(
             ClauseResult("ws", 0.5, 0.0, "d1"),
-            ClauseResult("obs", 0.3, 18.5, "d1"),
+            ClauseResult("obs", 0.3, 18.5, "d1", "sw"),
             ClauseResult("dis", 4.0, 20.0, None),
         ),
         limits=(LimitCheck("d1", "speed", 1.2, 1.5, 12.0),),
