@@ -135,6 +135,36 @@ class FileInputs(Inputs):
         return posixpath.join(SOURCE_DIR, *kept)
 
 
+class SuppliedInputs(FileInputs):
+    """Inputs read elsewhere (by the client of a cluster) and sent as bytes: named as
+    `FileInputs` of the same path names them; a file not sent cannot be read (`unreadable`)."""
+
+    def __init__(self, mission_path: str | Path, files: Mapping[str, bytes]) -> None:
+        super().__init__(mission_path)
+        self.supplied = {posixpath.normpath(k): v for k, v in files.items()}
+
+    def _read(self, rel: str, span: Span | None, unreadable: str) -> bytes:
+        where = self.where(rel)
+        data = self.supplied.get(rel)
+        if data is None:
+            _unreadable(
+                where,
+                "it was not sent with the mission file",
+                span or Span(where, 1, 1),
+                "build the mission where its files can be read",
+                unreadable,
+            )
+        if len(data) > limits.MAX_FILE_BYTES:
+            _unreadable(
+                where,
+                f"larger than {limits.MAX_FILE_BYTES:,} bytes",
+                span or Span(where, 1, 1),
+                f"input files are at most {limits.MAX_FILE_BYTES:,} bytes",
+                "MC107",
+            )
+        return data
+
+
 def _leading_ups(rel: str) -> list[str]:
     parts = rel.split("/")
     ups: list[str] = []

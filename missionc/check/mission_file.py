@@ -16,7 +16,14 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from missionc.check import buildable
-from missionc.check.inputs import FileInputs, Inputs, StoredSource, decode, source_files
+from missionc.check.inputs import (
+    FileInputs,
+    Inputs,
+    StoredSource,
+    SuppliedInputs,
+    decode,
+    source_files,
+)
 from missionc.check.resolve import resolve
 from missionc.diagnostics import Diagnostic, DiagnosticSink, MissionError, Severity
 from missionc.ir.mission import Mission
@@ -152,12 +159,28 @@ class LoadedMission:
     stored: StoredSource
 
 
-def load_mission_files(path: str | Path) -> LoadedMission:
-    """Load and check the mission file at `path`, and keep every file read for it."""
-    inputs = FileInputs(path)
+def load_mission_files(
+    path: str | Path, supplied: Mapping[str, bytes] | None = None
+) -> LoadedMission:
+    """Load and check the mission file at `path`, and keep every file read for it; with
+    `supplied`, the files were read elsewhere (by the client of a cluster) and are served
+    from these bytes, by path relative to the mission file's folder."""
+    inputs = FileInputs(path) if supplied is None else SuppliedInputs(path, supplied)
     mission = load_inputs(inputs)
     files = {f.path: f.data for f in inputs.files}
     return LoadedMission(mission, files, source_files(inputs))
+
+
+def read_inputs(path: str | Path) -> dict[str, bytes]:
+    """The bytes of the mission file at `path` and of the files it names, by path relative
+    to its folder, as far as they could be read: a mission that does not load stops the
+    reading there (its build reports why)."""
+    inputs = FileInputs(path)
+    try:
+        load_inputs(inputs)
+    except MissionError:
+        pass
+    return {f.path: f.data for f in inputs.files}
 
 
 def load_mission(path: str | Path) -> Mission:
