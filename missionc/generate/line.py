@@ -18,12 +18,13 @@ whole minutes.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import random
 from dataclasses import dataclass
 
 from missionc.check.mission_file import load_mission_text
-from missionc.check.powerline import targets_per_span
+from missionc.check.powerline import DEFAULT_CONDUCTORS, LineSpec, targets_per_span
 
 PAD_SPACING = 6.0
 """Metres between the pads of drones sharing a station (more than the separation)."""
@@ -240,6 +241,7 @@ def line_mission(sc: LineScenario) -> GeneratedMission:
             *_towers_yaml(line),
             "  wires:",
             *wires,
+            *_conductors(line.towers),
             f"  spacing: {_fmt(sc.spacing)} m",
             "  keep_clear: 10 m",
             "  hold: {size: [1.0, 1.0, 0.8], above: 1.5}",
@@ -263,3 +265,17 @@ def line_mission(sc: LineScenario) -> GeneratedMission:
     )
     load_mission_text(text, f"<generated {name}>")
     return GeneratedMission(name, text, targets, length, horizon)
+
+
+def _conductors(towers: tuple[tuple[float, float, float], ...]) -> list[str]:
+    """No phase conductors (`conductors: []`, a line of shield wires only) when a tower is
+    too short for the default ones to hang with their clearance above its base; nothing
+    (the defaults apply) otherwise."""
+    deepest = max(below for _, _, below in DEFAULT_CONDUCTORS)
+    clearance = next(
+        f.default for f in dataclasses.fields(LineSpec) if f.name == "conductor_clearance"
+    )
+    assert isinstance(clearance, float)
+    if min(h for _, _, h in towers) > deepest + clearance + 1.0:
+        return []
+    return ["  conductors: []  # towers too short for the default phase conductors"]

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 import yaml
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from missionc.check.mission_file import load_mission_text
@@ -50,7 +50,19 @@ def test_a_forty_span_line_has_about_eleven_hundred_diverters() -> None:
     assert math.isclose(g.length, 12_000, rel_tol=0.05)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True)
+@example(  # towers of about 13 m: too short for the default phase conductors
+    spans=1,
+    drones=1,
+    capacity=1,
+    stations=0,
+    spacing=5.0,
+    length=40.0,
+    bend=0.0,
+    wires=1,
+    height=15.0,
+    seed=1,
+)
 @given(
     spans=st.integers(1, 5),
     drones=st.integers(1, 6),
