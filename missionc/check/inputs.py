@@ -92,6 +92,13 @@ def _unreadable(
     raise MissionError([Diagnostic(code, f"cannot read `{where}`: {why}", span, hint)])
 
 
+def _too_large(where: str, why: str, span: Span) -> NoReturn:
+    """MC107: an input file larger than `limits.MAX_FILE_BYTES`."""
+    _unreadable(
+        where, why, span, f"input files are at most {limits.MAX_FILE_BYTES:,} bytes", "MC107"
+    )
+
+
 class FileInputs(Inputs):
     """Inputs from the file system (see the module docstring)."""
 
@@ -113,16 +120,9 @@ class FileInputs(Inputs):
         try:
             return read_regular(self.base / rel, limits.MAX_FILE_BYTES)
         except UnsafeFile as exc:
-            too_big = "larger" in exc.reason
-            _unreadable(
-                where,
-                exc.reason,
-                at,
-                f"input files are at most {limits.MAX_FILE_BYTES:,} bytes"
-                if too_big
-                else "give the path of a regular file",
-                "MC107" if too_big else unreadable,
-            )
+            if "larger" in exc.reason:
+                _too_large(where, exc.reason, at)
+            _unreadable(where, exc.reason, at, "give the path of a regular file", unreadable)
         except OSError as exc:
             _unreadable(where, exc.strerror or str(exc), at, "check the path", unreadable)
 
@@ -145,23 +145,18 @@ class SuppliedInputs(FileInputs):
 
     def _read(self, rel: str, span: Span | None, unreadable: str) -> bytes:
         where = self.where(rel)
+        at = span or Span(where, 1, 1)
         data = self.supplied.get(rel)
         if data is None:
             _unreadable(
                 where,
                 "it was not sent with the mission file",
-                span or Span(where, 1, 1),
+                at,
                 "build the mission where its files can be read",
                 unreadable,
             )
         if len(data) > limits.MAX_FILE_BYTES:
-            _unreadable(
-                where,
-                f"larger than {limits.MAX_FILE_BYTES:,} bytes",
-                span or Span(where, 1, 1),
-                f"input files are at most {limits.MAX_FILE_BYTES:,} bytes",
-                "MC107",
-            )
+            _too_large(where, f"it is larger than {limits.MAX_FILE_BYTES:,} bytes", at)
         return data
 
 
