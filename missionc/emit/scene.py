@@ -104,6 +104,14 @@ def _entity(eid: str, t0: int = 0, **prims: object) -> dict[str, object]:
     }
 
 
+def _labelled_box(
+    eid: str, name: str, box: Box, color: dict[str, float], lift: float, size: float, t0: int
+) -> dict[str, object]:
+    """Entity `eid`: the box and its name, `lift` metres above it, `size` on screen."""
+    above = (box.center[0], box.center[1], box.hi[2] + lift)
+    return _entity(eid, t0, cubes=[_cube(box, color)], texts=[_text(above, name, size)])
+
+
 def _text(p: Any, text: str, size: float = 14.0) -> dict[str, object]:
     """A label that faces the camera at a fixed size on screen."""
     return {
@@ -187,36 +195,17 @@ def scene(
                 metadata=[{"key": "kind", "value": o.kind.value}],
             )
         )
+    green, blue, cyan = (
+        _color(0.1, 0.8, 0.2, 0.5),
+        _color(0.2, 0.4, 0.9, 0.4),
+        _color(0.2, 0.8, 0.9, 0.3),
+    )
     for t in sorted(mission.targets, key=lambda t: t.name):
-        above = (t.box.center[0], t.box.center[1], t.box.hi[2] + 0.3)
-        ents.append(
-            _entity(
-                f"target/{t.name}",
-                t0,
-                cubes=[_cube(t.box, _color(0.1, 0.8, 0.2, 0.5))],
-                texts=[_text(above, t.name, 10.0)],
-            )
-        )
-    for s in sorted(mission.stations, key=lambda s: s.name):
-        above = (s.box.center[0], s.box.center[1], s.box.hi[2] + 1.0)
-        ents.append(
-            _entity(
-                f"station/{s.name}",
-                t0,
-                cubes=[_cube(s.box, _color(0.2, 0.4, 0.9, 0.4))],
-                texts=[_text(above, s.name)],
-            )
-        )
+        ents.append(_labelled_box(f"target/{t.name}", t.name, t.box, green, 0.3, 10.0, t0))
+    for st in sorted(mission.stations, key=lambda s: s.name):
+        ents.append(_labelled_box(f"station/{st.name}", st.name, st.box, blue, 1.0, 14.0, t0))
     for h in sorted(mission.homes, key=lambda h: h.name):
-        above = (h.box.center[0], h.box.center[1], h.box.hi[2] + 1.0)
-        ents.append(
-            _entity(
-                f"home/{h.name}",
-                t0,
-                cubes=[_cube(h.box, _color(0.2, 0.8, 0.9, 0.3))],
-                texts=[_text(above, h.name)],
-            )
-        )
+        ents.append(_labelled_box(f"home/{h.name}", h.name, h.box, cyan, 1.0, 14.0, t0))
     if mission.powerline is not None:
         turned = {o.name: o.solid.axes for o in mission.obstacles if o.shape is not None}
         for tw in sorted(mission.powerline.towers, key=lambda t: t.name):
