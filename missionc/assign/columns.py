@@ -77,6 +77,9 @@ class Layout:
     """Add connectivity cuts (each drone's sorties chain from its start station)."""
     ready: tuple[int, ...] = ()
     """Per drone its first take-off (periods); empty when every drone is ready at 0."""
+    seed: tuple[tuple[int, int], ...] = ()
+    """(trip, drone) pairs of a known plan (the heuristic's): always columns of the LP, and
+    the MIP's start, so the MIP's plan is never worse than it."""
     cache: dict[object, NDArray[np.int64] | NDArray[np.bool_]] = field(default_factory=dict)
     cuts: list[tuple[int, int, float]] = field(default_factory=list)
     """Rounded capacity cuts: (first rank, last rank, k): at least k trips touch the targets

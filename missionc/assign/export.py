@@ -61,6 +61,7 @@ def plan_to_json(plan: Plan) -> Json:
             "objective_kind": plan.objective_kind.value,
             "objective": _f(plan.objective),
             "bound": _f(plan.bound),
+            "candidate_bound": _f(plan.candidate_bound),
             "gap": _f(plan.gap),
             "status": plan.status.value,
             "total_distance": _f(plan.total_distance),

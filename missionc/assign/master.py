@@ -20,7 +20,7 @@ import io
 import os
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import highspy
 import numpy as np
@@ -40,6 +40,11 @@ MAX_FIXED_COLUMNS = 6_000
 MAX_CUT_ROUNDS = 60
 MAX_CUTS_PER_ROUND = 20
 SEED = 0
+MIP_NODES = 20_000
+"""Branch-and-bound nodes of one MIP solve: the deterministic work limit (the wall-clock
+limit is only a safety net)."""
+QUICK_NODES = 500
+"""Nodes of the quick MIP over the columns the LP uses."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,6 +61,10 @@ class MasterResult:
     lp_bound: float
     n_columns: int
     cg_rounds: int
+    duals: FloatArray = field(default_factory=lambda: np.zeros(0))
+    """Row duals of the last LP (for bounds over every trip, `missionc.assign.bounds`)."""
+    limited: bool = False
+    """The wall-clock safety net stopped some solve: the result may differ between runs."""
 
 
 @contextlib.contextmanager
@@ -146,6 +155,7 @@ def column_generation(
                 has = trips[(p.targets[trips] == j).any(axis=1)]
                 if has.size:
                     seed.append((int(has[np.argmin(per[np.searchsorted(trips, has)])]), d))
+    seed += [pr for pr in layout.seed if layout.usable[pr[1], pr[0]]]
     rounds, converged, y, cut_rounds = 0, False, np.zeros(layout.n_rows), 0
     hcol: list[int] = []
     new = sorted(set(seed))
@@ -285,7 +295,35 @@ def build_mip(layout: Layout, pairs: list[tuple[int, int]]) -> _Mip:
     obj += sum(float(c[3]) * m.f[k] for k, c in enumerate(fixed) if c[3])
     m.obj = pyo.Objective(expr=obj, sense=pyo.minimize)
     m.cuts = pyo.ConstraintList()
+    _warm_start(layout, m, pairs, fixed)
     return _Mip(m, pairs, uncovered=uncovered)
+
+
+def _warm_start(
+    layout: Layout,
+    m: pyo.ConcreteModel,
+    pairs: list[tuple[int, int]],
+    fixed: list[tuple[str, list[int], list[float], float, float, float, bool]],
+) -> None:
+    """Start values of the integer variables from `layout.seed` (the heuristic's plan),
+    when every one of its pairs is a column: x, the drones' w and the makespan M."""
+    seed = set(layout.seed)
+    if not seed or not seed <= set(pairs):
+        return
+    for k, pr in enumerate(pairs):
+        m.x[k].set_value(1 if pr in seed else 0)
+    flying = {d for _, d in seed}
+    span = 0
+    for d in flying:
+        r_d = layout.ready_of(d)
+        work = sum(float(layout.pool.time[d, r] + layout.geo.refill) for r, dd in seed if dd == d)
+        span = max(span, int(np.ceil(r_d + work - layout.geo.refill - 1e-9)))
+    for k, col in enumerate(fixed):
+        name = col[0]
+        if name.startswith("w["):
+            m.f[k].set_value(1 if int(name[2:-1]) in flying else 0)
+        elif name == "M" and layout.makespan:
+            m.f[k].set_value(min(span, int(layout.geo.horizon)))
 
 
 def _components(layout: Layout, chosen: list[tuple[int, int]], d: int) -> list[set[int]]:
@@ -317,7 +355,7 @@ def _components(layout: Layout, chosen: list[tuple[int, int]], d: int) -> list[s
 
 
 def solve_mip(
-    layout: Layout, mip: _Mip, deadline: float, gap: float
+    layout: Layout, mip: _Mip, deadline: float, gap: float, nodes: int = MIP_NODES
 ) -> tuple[str, list[tuple[int, int]], float, float]:
     """Solve with connectivity cuts added until every drone's sorties chain. Returns status,
     chosen pairs, objective and HiGHS's bound."""
@@ -334,9 +372,10 @@ def solve_mip(
                 threads=1,
                 time_limit=time_limit,
                 rel_gap=gap,
-                solver_options={"random_seed": SEED, "mip_abs_gap": 1e-6},
+                solver_options={"random_seed": SEED, "mip_abs_gap": 1e-6, "mip_max_nodes": nodes},
                 raise_exception_on_nonoptimal_result=False,
                 load_solutions=False,
+                warmstart_discrete_vars=bool(layout.seed),
             )
         tc = res.termination_condition
         if tc in (
@@ -345,7 +384,10 @@ def solve_mip(
         ):
             return "infeasible", [], float("inf"), float("inf")
         if res.solution_status not in (SolutionStatus.optimal, SolutionStatus.feasible):
-            status = "time_limit" if tc is TerminationCondition.maxTimeLimit else "error"
+            status = {
+                TerminationCondition.maxTimeLimit: "time_limit",
+                TerminationCondition.iterationLimit: "no_solution",
+            }.get(tc, "error")
             return status, [], float("inf"), float("nan")
         res.solution_loader.load_vars()
         chosen = [pr for k, pr in enumerate(mip.pairs) if pyo.value(mip.model.x[k]) > 0.5]
@@ -393,7 +435,10 @@ def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
         chosen: list[tuple[int, int]], obj: float, bound: float, status: str, n_cols: int
     ) -> MasterResult:
         per = tuple(tuple(sorted(r for r, dd in chosen if dd == d)) for d in range(layout.n_drones))
-        return MasterResult(per, obj, bound, status, converged, lp_value, n_cols, rounds)
+        limited = time.monotonic() >= deadline or status == "time_limit"
+        return MasterResult(
+            per, obj, bound, status, converged, lp_value, n_cols, rounds, y, limited
+        )
 
     if converged and (not np.isfinite(lp_value) or lp_value >= ART_COST * 0.5):
         return result([], np.inf, np.inf, "infeasible", len(pairs))
@@ -401,9 +446,8 @@ def solve_master(layout: Layout, time_limit: float, gap: float) -> MasterResult:
     support = layout.cache.get("support")
     first: tuple[str, list[tuple[int, int]], float, float] = ("no_solution", [], np.inf, 0.0)
     if support is not None and 0 < len(support) < len(pairs):
-        now = time.monotonic()
-        quick = min(deadline, now + max(2.0, 0.25 * (deadline - now)))
-        first = solve_mip(layout, build_mip(layout, [pairs[k] for k in support]), quick, gap)
+        quick = build_mip(layout, [pairs[k] for k in support])
+        first = solve_mip(layout, quick, deadline, gap, QUICK_NODES)
     mip = build_mip(layout, pairs)
     status, chosen, obj, _bound = solve_mip(layout, mip, deadline, gap)
     if first[1] and (not chosen or first[2] < obj - 1e-9):

@@ -25,8 +25,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from missionc.assign.bounds import (
+    degree_bound,
+    lagrangian_bound,
+    makespan_bound,
+    single_sortie,
+)
 from missionc.assign.columns import Layout, with_ferries
-from missionc.assign.master import MasterResult, column_generation, solve_master
+from missionc.assign.incumbent import as_columns, finish, fleet, heuristic
+from missionc.assign.master import MasterResult, solve_master
+from missionc.assign.no_plan import no_plan
 from missionc.assign.schedule import drone_plans, total_length
 from missionc.assign.trips import Geometry, TripPool, geometry, trip_pool
 from missionc.assign.twostage import (
@@ -41,7 +49,7 @@ from missionc.ir.plan import Plan, SolveStatus
 
 JOINT_LIMIT = 20_000
 """Largest (trips × drones) solved by the per-drone model directly; above, two stages."""
-JOINT_FALLBACK_LIMIT = 400_000
+JOINT_FALLBACK_LIMIT = 100_000
 """Largest (trips × drones) for which the per-drone model also runs, in the time left,
 when the two stages did not prove optimality."""
 
@@ -53,7 +61,13 @@ _STATUS = {
 
 
 def layout(
-    mission: Mission, geo: Geometry, pool: TripPool, *, reserves: bool, makespan: bool | None = None
+    mission: Mission,
+    geo: Geometry,
+    pool: TripPool,
+    *,
+    reserves: bool,
+    makespan: bool | None = None,
+    seed: tuple[tuple[int, int], ...] = (),
 ) -> Layout:
     """The master layout; trips with targets are usable by active drones (and reserves when
     `reserves`) within their capacity; ferries by every drone; home ends only by their owner;
@@ -84,6 +98,7 @@ def layout(
         active=active,
         usable=usable,
         ready=tuple(int(r) for r in geo.ready) if late else (),
+        seed=seed,
     )
 
 
@@ -113,73 +128,6 @@ def _unreachable(mission: Mission, geo: Geometry, sink: DiagnosticSink) -> None:
             )
 
 
-def _over_horizon(
-    mission: Mission,
-    geo: Geometry,
-    pool: TripPool,
-    time_limit: float,
-    gap: float,
-    sink: DiagnosticSink,
-    *,
-    proven: bool,
-) -> Outcome:
-    """MC301: solve again without the horizon to say by how much and who is the bottleneck.
-    When that plan fits the horizon after all (the first solve only ran out of time), it is
-    returned as the outcome (status time_limit) and nothing is reported."""
-    period = mission.timing.period
-    relaxed = dataclasses.replace(geo, horizon=geo.horizon * 50 + 10_000)
-    res = solve_master(
-        layout(mission, relaxed, pool, reserves=True, makespan=True), time_limit, max(gap, 1e-3)
-    )
-    notes: list[str] = []
-    if not proven:
-        notes.append("not proven impossible: the solver found no plan within its limits")
-    msg = f"no assignment fits the horizon of {mission.timing.horizon:g} s"
-    span = mission.span
-    if _ok(res):
-        plans = drone_plans(mission, relaxed, pool, res.chosen)
-        worst = max(plans, key=lambda p: (p.finish, p.drone))
-        over = worst.finish - mission.timing.horizon
-        if over <= 0:
-            dist = float(sum(pool.dist[r] for per in res.chosen for r in per))
-            makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
-            obj = worst.finish if makespan else dist
-            return Outcome(res.chosen, obj, 0.0, "time_limit", "relaxed", res.n_columns)
-        msg += (
-            f": the quickest plan found needs {worst.finish:g} s ({over:g} s too long), "
-            f"drone `{worst.drone}` finishes last"
-        )
-        if np.isfinite(res.bound):
-            notes.append(f"no plan can finish before {res.bound * period:g} s")
-        span = mission.drone(worst.drone).span
-        wait = int(geo.ready[mission.drones.index(mission.drone(worst.drone))]) * period
-        if wait:
-            notes.append(f"drone `{worst.drone}` takes off no earlier than {wait:g} s")
-        j_worst = max(
-            range(len(mission.targets)),
-            key=lambda j: (
-                min(
-                    int(geo.t_st[d][s, j]) + int(geo.t_tn[d][j, s])
-                    for d in range(len(mission.drones))
-                    for s in range(geo.n_stations)
-                ),
-                mission.targets[j].name,
-            ),
-            default=None,
-        )
-        if j_worst is not None:
-            t = mission.targets[j_worst]
-            notes.append(f"the farthest target from any station is `{t.name}`")
-    sink.error(
-        "MC301",
-        msg,
-        span,
-        hint="raise timing.horizon, add drones or stations, or raise the capacity",
-        notes=tuple(notes),
-    )
-    return Outcome((), np.inf, np.inf, "infeasible", "relaxed", res.n_columns)
-
-
 @dataclass(frozen=True, slots=True)
 class Outcome:
     """What the stage decided: trips per drone (pool indices), objective and bound in the
@@ -191,6 +139,10 @@ class Outcome:
     status: str
     method: str
     n_columns: int
+    limited: bool = False
+    """The wall-clock safety net stopped some search: not reproducible."""
+    candidate_bound: float = 0.0
+    """A lower bound over the plans made of the pool's trips only (not of the mission)."""
 
     @property
     def found(self) -> bool:
@@ -202,165 +154,161 @@ def _ok(res: MasterResult) -> bool:
     return bool(np.isfinite(res.objective)) and res.status in _STATUS
 
 
+def _floor(value: float) -> float:
+    """A makespan is a whole number of periods: so is its bound (LP values carry noise)."""
+    return float(np.ceil(value - 1e-6)) if np.isfinite(value) else value
+
+
 def _joint(
-    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float, gap: float
+    mission: Mission,
+    geo: Geometry,
+    pool: TripPool,
+    reserves: bool,
+    deadline: float,
+    gap: float,
+    seed: tuple[tuple[int, int], ...],
 ) -> Outcome:
-    """Per-drone master over the whole pool; makespan lexicographically, then distance."""
+    """Per-drone master over the whole pool; makespan lexicographically, then distance.
+    Its bound holds for the mission: the Lagrangian bound of its LP over every trip, or the
+    master's own when the pool holds every trip."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
-    res = solve_master(layout(mission, geo, pool, reserves=reserves), _left(until), gap)
+    lay = layout(mission, geo, pool, reserves=reserves, seed=seed)
+    res = solve_master(lay, _left(deadline), gap)
+    bound = _lp_bound(lay, res, geo, fleet(mission, reserves))
+    pooled = _finite(res.bound) if res.certified else 0.0
+    if pool.complete:
+        bound = max(bound, pooled)
     if not _ok(res):
-        return Outcome((), np.inf, res.bound, res.status, "joint", res.n_columns)
+        status = "infeasible" if res.status == "infeasible" and pool.complete else res.status
+        return Outcome((), np.inf, bound, status, "joint", res.n_columns, res.limited, pooled)
     if not makespan:
-        return Outcome(res.chosen, res.objective, res.bound, res.status, "joint", res.n_columns)
+        return Outcome(
+            res.chosen,
+            res.objective,
+            bound,
+            res.status,
+            "joint",
+            res.n_columns,
+            res.limited,
+            pooled,
+        )
     period = mission.timing.period
     chosen = res.chosen
     capped = dataclasses.replace(geo, horizon=round(res.objective))
-    res_d = solve_master(
-        layout(mission, capped, pool, reserves=reserves, makespan=False), _left(until), gap
-    )
+    lay_d = layout(mission, capped, pool, reserves=reserves, makespan=False, seed=_pairs(chosen))
+    res_d = solve_master(lay_d, _left(deadline), gap)
     if _ok(res_d):
         chosen = res_d.chosen
-    # a makespan is a whole number of periods: so is its bound (LP values carry float noise)
-    bound = float(np.ceil(res.bound - 1e-6)) if np.isfinite(res.bound) else res.bound
+    limited = res.limited or res_d.limited
     return Outcome(
-        chosen, res.objective * period, bound * period, res.status, "joint", res.n_columns
+        chosen,
+        res.objective * period,
+        _floor(bound) * period,
+        res.status,
+        "joint",
+        res.n_columns,
+        limited,
+        _floor(pooled) * period,
     )
 
 
-def _makespan_bound(
-    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float
-) -> float:
-    """A lower bound on the makespan (periods), the largest of: the longest single-target
-    sortie; the fleet's least total work (LP over the aggregated selection with trip time
-    plus refill as cost) shared by its drones; the converged LP of the per-drone model
-    (when the pool is small enough)."""
-    single = 0
-    for j in range(len(mission.targets)):
-        single = max(
-            single,
-            min(
-                int(geo.ready[d]) + int(geo.t_st[d][s, j]) + geo.install + int(geo.t_tn[d][j, e])
-                for d in range(len(mission.drones))
-                for s in range(geo.n_stations)
-                for e in range(len(geo.node_names))
-            ),
-        )
-    best = float(single)
-    agg = selection_layout(mission, geo, pool, reserves=reserves)
-    agg = dataclasses.replace(agg, time_cost=True, cuts=[], cache={})
-    _, work, _, converged, _ = column_generation(agg, until=until)
-    ready = sorted(
-        int(geo.ready[d])
-        for d, dr in enumerate(mission.drones)
-        if dr.role is DroneRole.ACTIVE or reserves
-    )
-    fleet = len(ready)
-    if converged and np.isfinite(work) and fleet:
-        best = max(best, _share_bound(work, geo.refill, ready))
-    if len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT and time.monotonic() < until:
-        lay = layout(mission, geo, pool, reserves=reserves, makespan=True)
-        _, value, _, converged, _ = column_generation(lay, until=until)
-        if converged:
-            best = max(best, float(np.ceil(value - 1e-6)))
+def _lp_bound(lay: Layout, res: MasterResult, geo: Geometry, drones: tuple[int, ...]) -> float:
+    """A bound over every plan: the Lagrangian bound of a master's LP over every trip, and
+    for distance the leg-minima bound (`degree_bound`)."""
+    value = None
+    if res.duals.shape[0] == lay.n_rows:
+        value = lagrangian_bound(lay, res.duals, res.lp_bound, geo, drones)
+    best = 0.0 if value is None else max(0.0, value)
+    if not lay.makespan and not lay.time_cost:
+        best = max(best, degree_bound(geo, drones, in_periods=False))
     return best
 
 
-def _share_bound(work: float, refill: int, ready: list[int]) -> float:
-    """The least makespan M at which drones ready at `ready` (sorted) can do `work` (Σ of
-    trip time + refill): Σ over the drones ready by M of (M − r + refill) ≥ work, the least M
-    over the first k drones being max(r_k, ⌈(work + Σ r − k·refill) / k⌉)."""
-    if not any(ready):
-        fleet = len(ready)
-        return float(np.ceil((work - refill * fleet) / fleet - 1e-6))
-    best = np.inf
-    for k in range(1, len(ready) + 1):
-        m = np.ceil((work + sum(ready[:k]) - refill * k) / k - 1e-6)
-        best = min(best, max(float(ready[k - 1]), float(m)))
-    return float(best)
+def _pairs(chosen: tuple[tuple[int, ...], ...]) -> tuple[tuple[int, int], ...]:
+    """(trip, drone) pairs of a plan."""
+    return tuple((r, d) for d, per in enumerate(chosen) for r in per)
 
 
 def _two_stage(
-    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, until: float, gap: float
+    mission: Mission,
+    geo: Geometry,
+    pool: TripPool,
+    reserves: bool,
+    deadline: float,
+    gap: float,
+    seed: tuple[tuple[int, int], ...],
 ) -> Outcome:
-    """Select trips for the fleet, then give them to drones (see `twostage`)."""
+    """Select trips for the fleet, then give them to drones (see `twostage`). The heuristic's
+    plan (`seed`) is a column of both stages. The distance bound is the selection LP's over
+    every trip; the makespan bound is added by the caller."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
+    drones = fleet(mission, reserves)
+    seeded = tuple(r for r, _ in seed if pool.size[r] > 0)
     sel_layout = selection_layout(mission, geo, pool, reserves=reserves)
-    sel = solve_master(sel_layout, (0.35 if makespan else 0.8) * _left(until), gap)
+    sel_layout = dataclasses.replace(sel_layout, seed=tuple((r, 0) for r in seeded))
+    sel = solve_master(sel_layout, _left(deadline), gap)
+    bound = 0.0 if makespan else _lp_bound(sel_layout, sel, geo, drones)
+    pooled = _finite(sel.bound) if sel.certified and not makespan else 0.0
+    limited = sel.limited
     if _ok(sel):
         trips = tuple(r for r in sel.chosen[0] if pool.size[r] > 0)
-    elif sel.status == "infeasible":
-        return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
+    elif sel.status == "infeasible" and pool.complete:
+        return Outcome((), np.inf, bound, "infeasible", "two-stage", sel.n_columns, limited)
     else:
-        fleet = [d for d in mission.drones if d.role is DroneRole.ACTIVE or reserves]
-        cap = min((d.capacity for d in fleet), default=0)
-        greedy = greedy_selection(geo, pool, cap)
-        if greedy is None:
-            return Outcome((), np.inf, sel.bound, sel.status, "two-stage", sel.n_columns)
+        cap = min((mission.drones[d].capacity for d in drones), default=0)
+        greedy = seeded or greedy_selection(geo, pool, cap)
+        if not greedy:
+            return Outcome((), np.inf, bound, "no_solution", "two-stage", sel.n_columns, limited)
         trips = greedy
-        sel = dataclasses.replace(sel, status="time_limit")
-    sub, keep = subpool(pool, trips)
-    lb_span = 0.0
-    if makespan:
-        soon = time.monotonic() + 0.2 * max(0.0, until - time.monotonic())
-        lb_span = _makespan_bound(mission, geo, pool, reserves, soon)
-    share = 0.8 if makespan else 1.0
-    res = solve_master(layout(mission, geo, sub, reserves=reserves), share * _left(until), gap)
+    sub, keep = subpool(pool, tuple(sorted(set(trips) | set(seeded))))
+    where = {int(r): k for k, r in enumerate(keep.tolist())}
+    sub_seed = tuple((where[r], d) for r, d in seed if r in where)
+    lay = layout(mission, geo, sub, reserves=reserves, seed=sub_seed)
+    res = solve_master(lay, _left(deadline), gap)
+    limited |= res.limited
+    n_cols = sel.n_columns + res.n_columns
     if not _ok(res):
         listed = list_schedule(mission, geo, pool, trips, reserves=reserves)
         if listed is None:
-            fleet = [d for d in mission.drones if d.role is DroneRole.ACTIVE or reserves]
-            rounds = greedy_selection(geo, pool, min((d.capacity for d in fleet), default=0))
-            if rounds is not None:
-                listed = list_schedule(mission, geo, pool, rounds, reserves=reserves)
-        if listed is None:
-            return Outcome((), np.inf, sel.bound, "no_solution", "two-stage", sel.n_columns)
-        dist = float(sum(pool.dist[r] for per in listed for r in per))
-        if not makespan:
-            bound = min(sel.bound, dist) if sel.certified else 0.0
-            return Outcome(listed, dist, bound, "time_limit", "two-stage+list", sel.n_columns)
-        span = max(
-            (
-                int(geo.ready[d]) + sum(int(pool.time[d, r]) + geo.refill for r in per) - geo.refill
-                if per
-                else 0
-            )
-            for d, per in enumerate(listed)
+            return Outcome((), np.inf, bound, "no_solution", "two-stage", n_cols, limited)
+        obj = _objective(mission, geo, pool, listed)
+        return Outcome(listed, obj, bound, "gap_limit", "two-stage+list", n_cols, limited, pooled)
+    per_sub = res.chosen
+    if makespan:
+        capped = dataclasses.replace(geo, horizon=round(res.objective))
+        lay_d = layout(
+            mission, capped, sub, reserves=reserves, makespan=False, seed=_pairs(res.chosen)
         )
-        period = mission.timing.period
-        lb = min(lb_span, float(span))
-        return Outcome(
-            listed, span * period, lb * period, "time_limit", "two-stage+list", sel.n_columns
-        )
-    n_cols = sel.n_columns + res.n_columns
-    if not makespan:
-        chosen = tuple(tuple(int(keep[r]) for r in per) for per in res.chosen)
-        bound = min(sel.bound, res.objective) if sel.certified else 0.0
-        obj = res.objective
-        status = _status(obj, bound, gap, sel.status, res.status)
-        return Outcome(chosen, obj, bound, status, "two-stage", n_cols)
-    period = mission.timing.period
-    capped = dataclasses.replace(geo, horizon=round(res.objective))
-    res_d = solve_master(
-        layout(mission, capped, sub, reserves=reserves, makespan=False), _left(until), gap
-    )
-    per_sub = res_d.chosen if _ok(res_d) else res.chosen
-    chosen = tuple(tuple(int(keep[r]) for r in per) for per in per_sub)
-    lb = lb_span
-    obj, bound = res.objective * period, min(lb, res.objective) * period
-    status = _status(obj, bound, gap, "optimal", res.status)
-    return Outcome(chosen, obj, bound, status, "two-stage", n_cols)
+        res_d = solve_master(lay_d, _left(deadline), gap)
+        limited |= res_d.limited
+        per_sub = res_d.chosen if _ok(res_d) else res.chosen
+    chosen = tuple(tuple(sorted(int(keep[r]) for r in per)) for per in per_sub)
+    obj = _objective(mission, geo, pool, chosen)
+    return Outcome(chosen, obj, bound, res.status, "two-stage", n_cols, limited, pooled)
+
+
+def _objective(
+    mission: Mission, geo: Geometry, pool: TripPool, chosen: tuple[tuple[int, ...], ...]
+) -> float:
+    """A plan's objective: metres of distance, or seconds of makespan."""
+    if mission.objective.kind is ObjectiveKind.MAKESPAN:
+        return finish(geo, pool, chosen) * mission.timing.period
+    return float(sum(pool.dist[r] for per in chosen for r in per))
 
 
 def _better(a: Outcome, b: Outcome, gap: float) -> Outcome:
-    """The better plan of two solves of the same problem, with the best of their bounds."""
-    bound = max(
-        a.bound if a.found or a.status == "infeasible" else 0.0, b.bound if b.found else 0.0
-    )
+    """The better plan of two solves of the same problem, with the best of their bounds
+    (every bound here holds for the mission, found plan or not)."""
+    bound = max(_finite(a.bound), _finite(b.bound))
     best = b if b.found and (not a.found or b.objective < a.objective - 1e-9) else a
-    if not best.found:
-        return best
-    bound = min(bound, best.objective)
-    status = _status(best.objective, bound, gap, a.status, b.status)
+    limited = a.limited or b.limited
+    status = best.status
+    if best.found:
+        bound = min(bound, best.objective)
+        status = _status(best.objective, bound, gap, limited)
+    elif "infeasible" in (a.status, b.status):
+        status = "infeasible"
+    pooled = max(a.candidate_bound, b.candidate_bound, bound)
     return Outcome(
         best.chosen,
         best.objective,
@@ -368,19 +316,65 @@ def _better(a: Outcome, b: Outcome, gap: float) -> Outcome:
         status,
         f"{a.method}+{b.method}",
         a.n_columns + b.n_columns,
+        limited,
+        min(pooled, best.objective) if best.found else pooled,
     )
 
 
-def _status(obj: float, bound: float, gap: float, *statuses: str) -> str:
+def _finite(x: float) -> float:
+    return x if np.isfinite(x) else 0.0
+
+
+def _status(obj: float, bound: float, gap: float, limited: bool) -> str:
+    """optimal within `gap` of the bound; else time_limit when the safety net stopped some
+    search, gap_limit when the work limits did."""
     if (obj - bound) <= max(gap * abs(obj), 1e-6):
         return "optimal"
-    if "time_limit" in statuses:
-        return "time_limit"
-    return "gap_limit"
+    return "time_limit" if limited else "gap_limit"
 
 
 def _left(until: float) -> float:
     return max(1.0, until - time.monotonic())
+
+
+def _heuristic(
+    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, deadline: float
+) -> tuple[TripPool, Outcome | None]:
+    """The routing heuristic's plan as pool columns (the pool grows by its trips)."""
+    drones = fleet(mission, reserves)
+    routes = heuristic(mission, geo, drones, deadline, single_sortie(mission, geo, drones))
+    if routes is None:
+        return pool, None
+    pool, chosen = as_columns(pool, geo, routes)
+    obj = _objective(mission, geo, pool, chosen)
+    return pool, Outcome(chosen, obj, 0.0, "gap_limit", "heuristic", 0, routes.limited)
+
+
+def _plan_of_fleet(
+    mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, deadline: float, gap: float
+) -> tuple[TripPool, Outcome]:
+    """Heuristic, then the master seeded with its plan; the better plan, and the best
+    bound of the mission for this fleet."""
+    pool, inc = _heuristic(mission, geo, pool, reserves, deadline)
+    seed = _pairs(inc.chosen) if inc is not None else ()
+    if len(pool) * len(mission.drones) <= JOINT_LIMIT:
+        out = _joint(mission, geo, pool, reserves, deadline, gap, seed)
+    else:
+        out = _two_stage(mission, geo, pool, reserves, deadline, gap, seed)
+        proven = out.objective - out.candidate_bound <= gap * abs(out.objective)
+        if not proven and len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT:
+            out = _better(out, _joint(mission, geo, pool, reserves, deadline, gap, seed), gap)
+    if inc is not None:
+        out = _better(inc, out, gap)
+    if mission.objective.kind is ObjectiveKind.MAKESPAN:
+        span = makespan_bound(mission, geo, pool, reserves, deadline) * mission.timing.period
+        out = dataclasses.replace(out, bound=max(out.bound, span))
+        if out.found:
+            bound = min(out.bound, out.objective)
+            out = dataclasses.replace(
+                out, bound=bound, status=_status(out.objective, bound, gap, out.limited)
+            )
+    return pool, out
 
 
 def solve(
@@ -390,7 +384,7 @@ def solve(
     sink = DiagnosticSink()
     tl = mission.solver.assign_time_limit if time_limit is None else time_limit
     g = mission.solver.assign_gap if gap is None else gap
-    until = time.monotonic() + tl
+    deadline = time.monotonic() + tl
     geo = geometry(mission)
     if not mission.drones:
         sink.error("MC302", "the mission has no drone to install the diverters", mission.span)
@@ -398,41 +392,26 @@ def solve(
     _unreachable(mission, geo, sink)
     sink.check()
     pool = with_ferries(trip_pool(mission, geo), geo)
-    small = len(pool) * len(mission.drones) <= JOINT_LIMIT
     has_reserve = any(d.role is DroneRole.RESERVE for d in mission.drones)
-    out = Outcome((), np.inf, np.inf, "no_solution", "none", 0)
+    out = Outcome((), np.inf, 0.0, "no_solution", "none", 0)
     for reserves in (False, True) if has_reserve else (False,):
-        if small:
-            out = _joint(mission, geo, pool, reserves, until, g)
-        else:
-            out = _two_stage(mission, geo, pool, reserves, until, g)
-            joint_ok = len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT
-            if out.status != "optimal" and out.status != "infeasible" and joint_ok:
-                out = _better(out, _joint(mission, geo, pool, reserves, until, g), g)
+        pool, out = _plan_of_fleet(mission, geo, pool, reserves, deadline, g)
         if out.found:
             break
-    if not out.found and (out.status == "infeasible" or (small and out.status == "no_solution")):
-        out = _over_horizon(mission, geo, pool, tl, g, sink, proven=out.status == "infeasible")
-        sink.check()
-    if not out.found or out.status not in _STATUS:
-        sink.error(
-            "MC303",
-            f"the assignment solver failed (status {out.status}) within {tl:g} s",
-            mission.span,
-            hint="raise solver.assignment.time_limit or loosen solver.assignment.gap",
-        )
-        sink.check()
+    if not out.found:
+        no_plan(mission, geo, pool, out.status == "infeasible", tl, out.limited)
     plans = drone_plans(mission, geo, pool, out.chosen)
-    gap_value = max(0.0, (out.objective - out.bound) / max(abs(out.objective), 1e-9))
+    bound = float(min(out.bound, out.objective))
     plan = Plan(
         mission=mission.name,
         objective_kind=mission.objective.kind,
         objective=float(out.objective),
-        bound=float(min(out.bound, out.objective)),
-        gap=gap_value,
+        bound=bound,
+        gap=max(0.0, (out.objective - bound) / max(abs(out.objective), 1e-9)),
         status=_STATUS[out.status],
         drones=plans,
         total_distance=total_length(plans),
         makespan=max((p.finish for p in plans), default=0.0),
+        candidate_bound=float(min(max(out.candidate_bound, bound), out.objective)),
     )
     return plan, out

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from missionc.canonical import canonical_json
 from missionc.emit.autopilot import SortieBuild
 from missionc.ir.mission import Export, Mission
-from missionc.ir.plan import DronePlan, Plan, Sortie
+from missionc.ir.plan import DronePlan, Plan, SolveStatus, Sortie
 from missionc.ir.plan_json import sortie_json
 from missionc.ir.trajectory import Trajectory
 from missionc.ir.verdict import Verdict
@@ -199,7 +199,11 @@ def solver_section(plan: Plan, trajectory: Trajectory) -> Json:
             "status": plan.status.value,
             "objective": _num(plan.objective),
             "bound": _num(plan.bound),
+            "bound_of": "every plan of the mission",
+            "candidate_bound": _num(plan.candidate_bound),
+            "candidate_bound_of": "the plans of the candidate sorties only",
             "gap": _num(plan.gap),
+            "reproducible": plan.status is not SolveStatus.TIME_LIMIT,
         },
         "trajectory": {
             "formulation": trajectory.formulation,

@@ -80,7 +80,9 @@ class SolveStatus(enum.Enum):
 
 @dataclass(frozen=True, slots=True)
 class Plan:
-    """Who installs which diverter, in which sortie, and when."""
+    """Who installs which diverter, in which sortie, and when. `bound` is a proven lower
+    bound of the objective over every plan of the mission and `gap` is measured against it;
+    status TIME_LIMIT means the wall-clock safety net stopped a search (not reproducible)."""
 
     mission: str
     objective_kind: ObjectiveKind
@@ -91,6 +93,9 @@ class Plan:
     drones: tuple[DronePlan, ...]
     total_distance: float
     makespan: float
+    candidate_bound: float = 0.0
+    """Lower bound over the plans made of the stage's candidate sorties only (a restricted
+    model: not a bound of the mission; `bound` is)."""
 
     def drone_plan(self, name: str) -> DronePlan:
         return next(p for p in self.drones if p.drone == name)

@@ -99,6 +99,7 @@ def _plan(data: dict[str, Any]) -> Plan:
         drones=drones,
         total_distance=_num(data["total_distance"]),
         makespan=_num(data["makespan"]),
+        candidate_bound=_num(data.get("candidate_bound", data["bound"])),
     )
 
 

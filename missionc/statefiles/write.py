@@ -46,6 +46,7 @@ def plan_data(plan: Plan) -> Json:
         "objective_kind": plan.objective_kind.value,
         "objective": special(plan.objective),
         "bound": special(plan.bound),
+        "candidate_bound": special(plan.candidate_bound),
         "gap": special(plan.gap),
         "status": plan.status.value,
         "total_distance": special(plan.total_distance),

@@ -17,7 +17,7 @@ from test_assign_exhaustive import best_split, drone_options
 from missionc.assign import assign
 from missionc.assign.columns import with_ferries
 from missionc.assign.schedule import drone_plans
-from missionc.assign.solve import _share_bound
+from missionc.assign.bounds import share_bound
 from missionc.assign.trips import geometry, trip_pool
 from missionc.assign.twostage import greedy_selection, list_schedule
 from missionc.diagnostics import MissionError
@@ -202,4 +202,4 @@ def _share_brute(work: float, refill: int, ready: list[int]) -> float:
     [(100.0, 5, [0, 0]), (100.0, 5, [0, 40]), (37.5, 3, [10, 10, 80]), (12.0, 0, [0, 30])],
 )
 def test_share_bound_equals_brute_force(work: float, refill: int, ready: list[int]) -> None:
-    assert _share_bound(work, refill, sorted(ready)) == _share_brute(work, refill, sorted(ready))
+    assert share_bound(work, refill, sorted(ready)) == _share_brute(work, refill, sorted(ready))
