@@ -75,7 +75,7 @@ class Budget:
     def for_size(n_targets: int, deadline: float) -> Budget:
         """The default work for a mission of `n_targets` (more targets, fewer iterations:
         each costs more)."""
-        its = int(np.clip(300_000 // max(n_targets, 1), 2_000, 10_000))
+        its = int(np.clip(150_000 // max(n_targets, 1), 1_000, 8_000))
         return Budget(its, max(500, its // 3), deadline)
 
 
@@ -319,19 +319,16 @@ def heuristic(
     `geo.horizon`: least distance, or least makespan found by bisecting the shift limit down
     from the horizon's plan to `floor` (a lower bound, periods)."""
     budget = Budget.for_size(len(geo.target_names), deadline)
-    best = search(mission, geo, drones, geo.horizon, _Stop(budget))
     kind = mission.objective.kind if objective is None else objective
-    if best is None or kind is not ObjectiveKind.MAKESPAN:
-        return best
-    probe = Budget(budget.iterations, max(100, budget.stall // 4), deadline)
-    best = _bisect(
+    if kind is not ObjectiveKind.MAKESPAN:
+        return search(mission, geo, drones, geo.horizon, _Stop(budget))
+    probe = Budget(budget.iterations, max(100, budget.stall // 2), deadline)
+    best = search(mission, geo, drones, geo.horizon, _Stop(budget, first_feasible=True))
+    if best is None:
+        return None
+    return _bisect(
         mission, geo, drones, best, floor, lambda: _Stop(probe, first_feasible=True), deadline
     )
-    limit = makespan(geo, best)
-    polished = search(mission, geo, drones, limit, _Stop(budget))
-    if polished is not None and distance(geo, polished) < distance(geo, best):
-        return Routes(polished.trips, best.limited or polished.limited)
-    return best
 
 
 BISECT_TOLERANCE = 0.005

@@ -40,7 +40,7 @@ MAX_FIXED_COLUMNS = 6_000
 MAX_CUT_ROUNDS = 60
 MAX_CUTS_PER_ROUND = 20
 SEED = 0
-MIP_NODES = 20_000
+MIP_NODES = 1_000
 """Branch-and-bound nodes of one MIP solve: the deterministic work limit (the wall-clock
 limit is only a safety net)."""
 QUICK_NODES = 500

@@ -50,8 +50,8 @@ from missionc.ir.plan import Plan, SolveStatus
 JOINT_LIMIT = 20_000
 """Largest (trips × drones) solved by the per-drone model directly; above, two stages."""
 JOINT_FALLBACK_LIMIT = 100_000
-"""Largest (trips × drones) for which the per-drone model also runs, in the time left,
-when the two stages did not prove optimality."""
+"""Largest (trips × drones) for which the per-drone model also runs when neither the
+heuristic nor the two stages found a plan."""
 
 _STATUS = {
     "optimal": SolveStatus.OPTIMAL,
@@ -361,8 +361,8 @@ def _plan_of_fleet(
         out = _joint(mission, geo, pool, reserves, deadline, gap, seed)
     else:
         out = _two_stage(mission, geo, pool, reserves, deadline, gap, seed)
-        proven = out.objective - out.candidate_bound <= gap * abs(out.objective)
-        if not proven and len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT:
+        joint_ok = len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT
+        if not out.found and inc is None and joint_ok:
             out = _better(out, _joint(mission, geo, pool, reserves, deadline, gap, seed), gap)
     if inc is not None:
         out = _better(inc, out, gap)

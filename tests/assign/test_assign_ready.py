@@ -15,9 +15,9 @@ from assign_check import check_plan
 from test_assign_exhaustive import best_split, drone_options
 
 from missionc.assign import assign
+from missionc.assign.bounds import share_bound
 from missionc.assign.columns import with_ferries
 from missionc.assign.schedule import drone_plans
-from missionc.assign.bounds import share_bound
 from missionc.assign.trips import geometry, trip_pool
 from missionc.assign.twostage import greedy_selection, list_schedule
 from missionc.diagnostics import MissionError
