@@ -79,7 +79,10 @@ class Layout:
     """Per drone its first take-off (periods); empty when every drone is ready at 0."""
     seed: tuple[tuple[int, int], ...] = ()
     """(trip, drone) pairs of a known plan (the heuristic's): always columns of the LP, and
-    the MIP's start, so the MIP's plan is never worse than it."""
+    the MIP's start when `warm_start`."""
+    warm_start: bool = True
+    """Start the MIP from `seed` (off where the MIP solves to optimality anyway, so that its
+    choice among equal plans does not follow the heuristic's: small edits keep plans)."""
     cache: dict[object, NDArray[np.int64] | NDArray[np.bool_]] = field(default_factory=dict)
     cuts: list[tuple[int, int, float]] = field(default_factory=list)
     """Rounded capacity cuts: (first rank, last rank, k): at least k trips touch the targets

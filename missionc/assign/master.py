@@ -308,7 +308,7 @@ def _warm_start(
     """Start values of the integer variables from `layout.seed` (the heuristic's plan),
     when every one of its pairs is a column: x, the drones' w and the makespan M."""
     seed = set(layout.seed)
-    if not seed or not seed <= set(pairs):
+    if not layout.warm_start or not seed or not seed <= set(pairs):
         return
     for k, pr in enumerate(pairs):
         m.x[k].set_value(1 if pr in seed else 0)
@@ -375,7 +375,7 @@ def solve_mip(
                 solver_options={"random_seed": SEED, "mip_abs_gap": 1e-6, "mip_max_nodes": nodes},
                 raise_exception_on_nonoptimal_result=False,
                 load_solutions=False,
-                warmstart_discrete_vars=bool(layout.seed),
+                warmstart_discrete_vars=bool(layout.seed) and layout.warm_start,
             )
         tc = res.termination_condition
         if tc in (

@@ -173,6 +173,7 @@ def _joint(
     master's own when the pool holds every trip."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
     lay = layout(mission, geo, pool, reserves=reserves, seed=seed)
+    lay = dataclasses.replace(lay, warm_start=False)
     res = solve_master(lay, _left(deadline), gap)
     bound = _lp_bound(lay, res, geo, fleet(mission, reserves))
     pooled = _finite(res.bound) if res.certified else 0.0
@@ -196,13 +197,13 @@ def _joint(
     chosen = res.chosen
     capped = dataclasses.replace(geo, horizon=round(res.objective))
     lay_d = layout(mission, capped, pool, reserves=reserves, makespan=False, seed=_pairs(chosen))
-    res_d = solve_master(lay_d, _left(deadline), gap)
+    res_d = solve_master(dataclasses.replace(lay_d, warm_start=False), _left(deadline), gap)
     if _ok(res_d):
         chosen = res_d.chosen
     limited = res.limited or res_d.limited
     return Outcome(
         chosen,
-        res.objective * period,
+        _objective(mission, geo, pool, chosen),
         _floor(bound) * period,
         res.status,
         "joint",
@@ -365,7 +366,7 @@ def _plan_of_fleet(
         if not out.found and inc is None and joint_ok:
             out = _better(out, _joint(mission, geo, pool, reserves, deadline, gap, seed), gap)
     if inc is not None:
-        out = _better(inc, out, gap)
+        out = _better(out, inc, gap)  # equal plans: the master's
     if mission.objective.kind is ObjectiveKind.MAKESPAN:
         span = makespan_bound(mission, geo, pool, reserves, deadline) * mission.timing.period
         out = dataclasses.replace(out, bound=max(out.bound, span))

@@ -121,7 +121,11 @@ def test_manifest_validates_and_records_the_build(artefacts: dict[str, bytes]) -
         "status": "optimal",
         "objective": 64.0,
         "bound": 64.0,
+        "bound_of": "every plan of the mission",
+        "candidate_bound": 0.0,
+        "candidate_bound_of": "the plans of the candidate sorties only",
         "gap": 0.0,
+        "reproducible": True,
     }
     d1 = doc["plan"]["drones"]["d1"]["sorties"]
     assert [s["targets"] for s in d1] == [["t1", "t2"], ["t5"]]
