@@ -11,7 +11,8 @@ horizon, `bench/reduced_mockup.py`) the same mission file is
 Cases run from the largest down; once a case solves to optimality the smaller ones are still
 run, so the table shows where the MILP stops scaling. Writes bench/results/monolithic.json,
 monolithic.md and the generated mission files in bench/results/monolithic/.
-`python -m bench.bench_monolithic [TIME_LIMIT_S]` (default 600).
+`python -m bench.bench_monolithic [TIME_LIMIT_S]` (default 600); `... md` rewrites
+monolithic.md from monolithic.json.
 """
 
 from __future__ import annotations
@@ -39,6 +40,7 @@ PER = PER_DEFAULT
 CASES: tuple[tuple[int, int, float] | None, ...] = (
     None,  # the fixture itself: 8 targets, 3 drones (one reserve), 120 s
     (4, 2, 80.0),
+    (3, 1, 90.0),
     (2, 2, 60.0),
     (2, 1, 60.0),
     (1, 1, 45.0),
@@ -52,7 +54,8 @@ def our_build(src: Path, out: Path) -> dict[str, Any]:
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False)
     folder = out / src.stem
     if proc.returncode != 0 or not (folder / "manifest.json").exists():
-        first = next((ln for ln in proc.stdout.splitlines() if "error[" in ln), proc.stderr[-300:])
+        said = (proc.stdout + proc.stderr).splitlines()
+        first = next((ln for ln in said if "error[" in ln), said[-1] if said else "no output")
         return {"failed": first.strip()}
     timings = json.loads((folder / "build_results.json").read_text())["timings_s"]
     verdict = json.loads((folder / "manifest.json").read_text())["verification"]
@@ -81,6 +84,9 @@ def milp_row(src: Path, time_limit: float) -> dict[str, Any]:
         "objective_rho": None if math.isnan(r.rho) else round(r.rho, 4),
         "bound_rho": round(r.bound, 4) if math.isfinite(r.bound) else None,
         "gap": round(r.gap, 4) if math.isfinite(r.gap) else None,
+        "first_solution_s": round(r.improvements[0][0], 2) if r.improvements else None,
+        "best_solution_s": round(r.improvements[-1][0], 2) if r.improvements else None,
+        "improvements": [[round(t, 2), round(v, 4)] for t, v in r.improvements],
     }
     if r.has_solution:
         verdict = check(mission, to_plan(mission, r), to_trajectory(mission, r))
@@ -130,9 +136,34 @@ def _ratio(a: float | None, b: float | None, digits: int = 1) -> str:
     return f"{a / b:.{digits}f}"
 
 
+def _failed(text: str) -> str:
+    """A failed build's diagnostic as one table cell (its first line, no pipes)."""
+    first = text.splitlines()[0] if text else "?"
+    return "failed: " + first.replace("|", "/")
+
+
+def _summary(cases: list[dict[str, Any]]) -> list[str]:
+    """Where the MILP stops scaling, read from the cases."""
+
+    def names(pick: Any) -> str:
+        got = [f"{c['case']} ({c['milp']['binaries']} binaries)" for c in cases if pick(c["milp"])]
+        return ", ".join(got) or "none"
+
+    return [
+        "Where the MILP stops scaling (this run): solved to optimality within the limit: "
+        + names(lambda m: m["status"] == "Optimal")
+        + "; stopped at the limit with a solution: "
+        + names(lambda m: m["status"] != "Optimal" and m["has_solution"])
+        + "; no solution at all: "
+        + names(lambda m: not m["has_solution"])
+        + ".",
+    ]
+
+
 def markdown(data: dict[str, Any]) -> str:
     head = (
-        "| case | targets | drones | steps | binaries | constraints | MILP s | status | gap | "
+        "| case | targets | drones | steps | binaries | constraints | MILP s | first / best "
+        "solution s | status | gap | "
         "MILP ρ (objective) | MILP ρ (verified) | our assign+optimise s | our ρ | time ratio "
         "MILP/ours | ρ ratio MILP/ours |"
     )
@@ -143,7 +174,7 @@ def markdown(data: dict[str, Any]) -> str:
         f"thread, time limit {data['time_limit_s']:g} s per case.",
         "",
         head,
-        "|" + "---|" * 15,
+        "|" + "---|" * 16,
     ]
     for c in data["cases"]:
         m, o = c["milp"], c["ours"]
@@ -164,19 +195,20 @@ def markdown(data: dict[str, Any]) -> str:
                     str(m["binaries"]),
                     str(m["constraints"]),
                     str(m["solve_s"]),
+                    f"{_cell(m['first_solution_s'])} / {_cell(m['best_solution_s'])}",
                     m["status"],
                     _cell(m["gap"]),
                     _cell(m["objective_rho"]),
                     ver_cell,
-                    _cell(ours_t) if "failed" not in o else f"failed: {o['failed']}",
+                    _cell(ours_t) if "failed" not in o else _failed(o["failed"]),
                     _cell(ours_r),
-                    _ratio(m["solve_s"], ours_t),
+                    ("" if m["status"] == "Optimal" else "≥ ") + _ratio(m["solve_s"], ours_t),
                     _ratio(ver, ours_r, 2),
                 ]
             )
             + " |"
         )
-    lines += ["", *NOTES, ""]
+    lines += ["", *_summary(data["cases"]), "", *(n + "\n" for n in NOTES)]
     return "\n".join(lines)
 
 
@@ -200,7 +232,8 @@ NOTES = [
     "MILP ρ (objective): HiGHS's value of ρ. MILP ρ (verified): the project's verifier on "
     "the MILP's waypoints and the plan its binaries give (φ = lower(mission), exact at T_s, "
     "with the checks between samples and the limits). Our ρ: the verdict of `missionc build`. "
-    "Time ratio: the MILP's solve time over our assign + optimise stages of the same file.",
+    "Time ratio: the MILP's solve time over our assign + optimise stages of the same file "
+    "(≥ when the MILP stopped at its time limit). ρ ratio: the MILP's verified ρ over ours.",
 ]
 
 
@@ -222,5 +255,14 @@ def main(time_limit: float = 600.0) -> None:
     print(markdown(data))
 
 
+def rewrite_markdown() -> None:
+    """monolithic.md again from monolithic.json (no solve)."""
+    data = json.loads((RESULTS / "monolithic.json").read_text())
+    (RESULTS / "monolithic.md").write_text(markdown(data))
+
+
 if __name__ == "__main__":
-    main(float(sys.argv[1]) if len(sys.argv) > 1 else 600.0)
+    if sys.argv[1:] == ["md"]:
+        rewrite_markdown()
+    else:
+        main(float(sys.argv[1]) if len(sys.argv) > 1 else 600.0)

@@ -103,7 +103,8 @@ class MilpSize:
 class MilpResult:
     """What HiGHS returned. `positions`/`velocities` per drone [N+1, 3] (empty when no
     solution); `visits` (drone, target, start waypoint), `refills` (drone, station, start
-    waypoint), `finish` (drone → first done waypoint)."""
+    waypoint), `finish` (drone → first done waypoint); `improvements` (time s, ρ) of each
+    better solution HiGHS found."""
 
     size: MilpSize
     status: str
@@ -118,6 +119,7 @@ class MilpResult:
     visits: tuple[tuple[str, str, int], ...]
     refills: tuple[tuple[str, str, int], ...]
     finish: dict[str, int]
+    improvements: tuple[tuple[float, float], ...] = ()
 
 
 @dataclass
@@ -407,6 +409,12 @@ def solve(
     val = np.concatenate([e[1] for e in m.entries])
     h.addRows(len(m.row_lo), np.asarray(m.row_lo), np.asarray(m.row_hi), idx.size, starts, idx, val)
     h.changeObjectiveSense(highspy.ObjSense.kMaximize)
+    found: list[tuple[float, float]] = []  # (HiGHS running time s, ρ) of each better solution
+
+    def improved(e: highspy.highs.HighsCallbackEvent) -> None:
+        found.append((float(e.data_out.running_time), float(e.data_out.objective_function_value)))
+
+    h.cbMipImprovingSolution.subscribe(improved)
     built = time.perf_counter()
     h.run()
     solved = time.perf_counter()
@@ -440,6 +448,7 @@ def solve(
         visits=tuple(sorted(visits, key=lambda e: (e[0], e[2]))),
         refills=tuple(sorted(refills, key=lambda e: (e[0], e[2]))),
         finish=finish,
+        improvements=tuple(found),
     )
 
 

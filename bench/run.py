@@ -1,6 +1,7 @@
 """Run every benchmark module (`bench/bench_*.py`) in turn; figures go to bench/results/.
 
-`python -m bench.run [NAME ...]` runs only the named ones (e.g. `stl assign`).
+`python -m bench.run [NAME ...]` runs only the named ones (e.g. `stl assign`). Last, the
+scaling plot bench/results/scale.svg is redrawn from the result files (`bench/scale_plot.py`).
 """
 
 from __future__ import annotations
@@ -28,6 +29,9 @@ def main(argv: list[str]) -> int:
             failed.append(name)
             print(f"{name} failed: {exc!r}", flush=True)
         print(f"== {name} took {time.perf_counter() - start:.1f} s", flush=True)
+    from bench.scale_plot import main as draw_scale_plot
+
+    print(f"== scaling plot: {draw_scale_plot()}", flush=True)
     return 1 if failed else 0
 
 

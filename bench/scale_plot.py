@@ -104,17 +104,11 @@ def _series(pts: list[Point]) -> Iterator[tuple[str, str, list[Point]]]:
         )
 
 
-def svg(pts: list[Point]) -> bytes:
-    """The plot of `pts` as SVG bytes (the same points give the same bytes)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import rcParams
+def figure(pts: list[Point]) -> Any:
+    """The matplotlib Figure of `pts`."""
     from matplotlib.figure import Figure
 
-    rcParams["svg.hashsalt"] = "missionc-scale"
-    rcParams["svg.fonttype"] = "none"
-    fig = Figure(figsize=(8.0, 5.5))
+    fig = Figure(figsize=(9.5, 5.5), layout="constrained")
     ax = fig.add_subplot()
     for stage, source, series in _series(pts):
         colour, marker = COLOURS[stage], MARKERS[source]
@@ -154,7 +148,17 @@ def svg(pts: list[Point]) -> bytes:
     ax.set_ylabel("wall time, s")
     ax.set_title("Stage time against targets (bench/results/*.json)")
     ax.grid(True, which="both", linewidth=0.3, alpha=0.5)
-    ax.legend(fontsize=8, loc="upper left")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig
+
+
+def svg(pts: list[Point]) -> bytes:
+    """The plot of `pts` as SVG bytes (the same points give the same bytes)."""
+    from matplotlib import rcParams
+
+    rcParams["svg.hashsalt"] = "missionc-scale"
+    rcParams["svg.fonttype"] = "none"
+    fig = figure(pts)
     buf = io.BytesIO()
     fig.savefig(buf, format="svg", metadata={"Date": None})
     return buf.getvalue()
