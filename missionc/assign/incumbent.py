@@ -64,8 +64,8 @@ class Routes:
 
 @dataclass(frozen=True, slots=True)
 class Budget:
-    """Work of one PyVRP search: at most `iterations`, or `stall` without improvement;
-    `deadline` (time.monotonic) is the safety net."""
+    """Work of one PyVRP search: at most `iterations`, or `stall` without improvement once
+    it has a plan; `deadline` (time.monotonic) is the safety net."""
 
     iterations: int
     stall: int
@@ -94,7 +94,7 @@ class _Stop:
         self.count += 1
         if best_cost < self.best:
             self.best, self.since = best_cost, 0
-        else:
+        elif best_cost < FEASIBLE_BELOW:  # a search without a plan yet stalls on nothing
             self.since += 1
         if self.count > self.budget.iterations or self.since > self.budget.stall:
             return True
@@ -322,7 +322,7 @@ def heuristic(
     kind = mission.objective.kind if objective is None else objective
     if kind is not ObjectiveKind.MAKESPAN:
         return search(mission, geo, drones, geo.horizon, _Stop(budget))
-    probe = Budget(budget.iterations, max(100, budget.stall // 2), deadline)
+    probe = Budget(max(500, budget.iterations // 2), budget.stall, deadline)
     best = search(mission, geo, drones, geo.horizon, _Stop(budget, first_feasible=True))
     if best is None:
         return None
