@@ -57,6 +57,7 @@ _STATUS = {
     "optimal": SolveStatus.OPTIMAL,
     "gap_limit": SolveStatus.GAP_LIMIT,
     "time_limit": SolveStatus.TIME_LIMIT,
+    "work_limit": SolveStatus.WORK_LIMIT,
 }
 
 
@@ -327,11 +328,11 @@ def _finite(x: float) -> float:
 
 
 def _status(obj: float, bound: float, gap: float, limited: bool) -> str:
-    """optimal within `gap` of the bound; else time_limit when the safety net stopped some
-    search, gap_limit when the work limits did."""
+    """optimal within `gap` of a bound of every plan; else time_limit when the safety net
+    stopped some search, work_limit when the deterministic work limits did."""
     if (obj - bound) <= max(gap * abs(obj), 1e-6):
         return "optimal"
-    return "time_limit" if limited else "gap_limit"
+    return "time_limit" if limited else "work_limit"
 
 
 def _left(until: float) -> float:
@@ -403,13 +404,14 @@ def solve(
         no_plan(mission, geo, pool, out.status == "infeasible", tl, out.limited)
     plans = drone_plans(mission, geo, pool, out.chosen)
     bound = float(min(out.bound, out.objective))
+    status = _status(out.objective, bound, g, out.limited)
     plan = Plan(
         mission=mission.name,
         objective_kind=mission.objective.kind,
         objective=float(out.objective),
         bound=bound,
         gap=max(0.0, (out.objective - bound) / max(abs(out.objective), 1e-9)),
-        status=_STATUS[out.status],
+        status=_STATUS[status],
         drones=plans,
         total_distance=total_length(plans),
         makespan=max((p.finish for p in plans), default=0.0),

@@ -74,6 +74,8 @@ class DronePlan:
 class SolveStatus(enum.Enum):
     OPTIMAL = "optimal"
     GAP_LIMIT = "gap_limit"
+    WORK_LIMIT = "work_limit"
+    """The deterministic work limits stopped the search with the gap above its target."""
     TIME_LIMIT = "time_limit"
     INFEASIBLE = "infeasible"
 
@@ -82,7 +84,9 @@ class SolveStatus(enum.Enum):
 class Plan:
     """Who installs which diverter, in which sortie, and when. `bound` is a proven lower
     bound of the objective over every plan of the mission and `gap` is measured against it;
-    status TIME_LIMIT means the wall-clock safety net stopped a search (not reproducible)."""
+    OPTIMAL means the gap is within its target, WORK_LIMIT that the deterministic work limits
+    stopped the search above it, TIME_LIMIT that the wall-clock safety net did (not
+    reproducible)."""
 
     mission: str
     objective_kind: ObjectiveKind
