@@ -7,45 +7,33 @@ periods T, from the per-axis estimate of METHOD.md (Mueller–Hehn–D'Andrea pr
 A leg is the straight segment when it clears every obstacle box expanded by `DETOUR_MARGIN`;
 otherwise it climbs vertically to a cruise height above every box it would cross, flies
 level and descends ("over the top"), raising the cruise height until all three segments
-clear the boxes. The time of a detoured leg is the per-axis estimate of its summed per-axis
-travel (the axes move together, as in the straight case). No leg is timed below
-`fastest_time`, the rest-to-rest flight the trajectory's primitives can achieve at best (the
-estimate's acceleration term is below it on short legs at low acceleration limits).
+clear the boxes. A straight leg is timed by `rest_time` (the per-axis estimate, never below
+`fastest_time`, the rest-to-rest flight the trajectory's primitives can achieve at best); a
+detoured leg by `path_time`, its climb, level flight and descent each from rest to rest (the
+trajectory must finish the climb before it crosses and cross before it descends: the summed
+per-axis travel moved at once would be too short a time for it). `over_the_top` gives those
+pieces, the trajectory's guess times them by the same rule.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-# The clock's and the vehicle's leg-time estimate, named here for the assignment's modules.
+# The clock's and the vehicle's leg-time rules, named here for the assignment's modules.
+from missionc.ir.mission import Mission
 from missionc.vehicle.clock import periods as periods
 from missionc.vehicle.legtime import axis_time as axis_time
+from missionc.vehicle.legtime import fastest_time as fastest_time
+from missionc.vehicle.legtime import path_time, rest_time
 
 FloatArray = NDArray[np.float64]
 
 DETOUR_MARGIN = 0.1
 """Default metres kept between a detour and the obstacle box it goes over (the boxes of
 towers and wires already include their clearance)."""
-
-STEP_DV = 15.0 / 8.0 * math.sqrt(3.0) / 5.0
-"""Largest velocity change per period of the trajectory's primitives, in units of a_max·T
-(v_k = v_{k−1} + (15/8)·δ/T with |δ| ≤ a_max·T²·√3/5)."""
-
-
-def fastest_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatArray:
-    """Seconds to move |delta| (…, 3) per axis from rest to rest at best, maximum over the axes:
-    the trapezoid profile at v_max with the primitives' largest acceleration
-    `STEP_DV`·a_max (what the trajectory NLP can fly; `axis_time` is an estimate above it)."""
-    d = np.abs(delta)
-    acc = STEP_DV * a_max
-    cruise = d >= v_max * v_max / acc
-    with np.errstate(invalid="ignore"):
-        t = np.where(cruise, d / v_max + v_max / acc, 2.0 * np.sqrt(d / acc))
-    return np.asarray(t.max(axis=-1), dtype=np.float64)
 
 
 def segments_hit(p: FloatArray, q: FloatArray, lo: FloatArray, hi: FloatArray) -> NDArray[np.bool_]:
@@ -89,6 +77,14 @@ class Obstacles:
         return Obstacles(lo, hi, top)
 
 
+def mission_obstacles(mission: Mission) -> Obstacles:
+    """The mission's obstacle boxes expanded by the larger of `DETOUR_MARGIN` and ε (a leg
+    over the top keeps the robustness margin), under the workspace's ceiling."""
+    boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
+    margin = max(DETOUR_MARGIN, mission.safety.epsilon)
+    return Obstacles.from_boxes(boxes, mission.workspace.hi[2], margin)
+
+
 def _contains(obs: Obstacles, p: FloatArray) -> NDArray[np.bool_]:
     """Boxes whose closed expanded extent holds p (ignored for legs from or to p)."""
     return np.asarray(np.all((obs.lo <= p) & (p <= obs.hi), axis=1), dtype=bool)
@@ -119,17 +115,29 @@ def detour(p: FloatArray, q: FloatArray, obs: Obstacles) -> list[FloatArray]:
     return pts
 
 
+def over_the_top(p: FloatArray, q: FloatArray, cruise: FloatArray) -> FloatArray:
+    """The pieces of legs p → q (…, 3) flown over the top at height `cruise` (…): per-axis
+    |Δ| (…, 3 pieces, 3) of the climb from p, the level flight and the descent to q; the
+    cruise is raised to the higher end when an end is above it (`detour`'s shape)."""
+    top = np.maximum(cruise, np.maximum(p[..., 2], q[..., 2]))
+    pieces = np.zeros((*top.shape, 3, 3))
+    pieces[..., 0, 2] = top - p[..., 2]
+    pieces[..., 1, :2] = np.abs(q[..., :2] - p[..., :2])
+    pieces[..., 2, 2] = top - q[..., 2]
+    return pieces
+
+
 @dataclass(frozen=True, slots=True)
 class LegTable:
     """Legs from every point of `src` (m, 3) to every point of `dst` (n, 3).
 
-    `length` (m, n) in metres; `deltas` holds per-axis |Δ| of each segment of the detoured
-    legs, keyed by (i, j); straight legs use `dst − src`."""
+    `length` (m, n) in metres; `detours` holds the cruise height of each leg flown over the
+    top (`detour`), keyed by (i, j); the other legs are the straight `dst − src`."""
 
     src: FloatArray
     dst: FloatArray
     length: FloatArray
-    detours: dict[tuple[int, int], FloatArray]
+    detours: dict[tuple[int, int], float]
 
     def times(
         self,
@@ -144,21 +152,20 @@ class LegTable:
 
         `rise` and `drop` (metres) are vertical moves timed apart (the take-off climb from
         the source, the landing flare to the destination): the leg is then flown from `rise`
-        above the source to `drop` above the destination. With `fastest`, the times are
-        `fastest_time`; else the `axis_time` estimate, but never below `fastest_time` (the
-        estimate's acceleration term is below what the primitives can fly)."""
-
-        def time_of(d: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray:
-            quick = fastest_time(d, v, a)
-            return quick if fastest else np.maximum(axis_time(d, v, a), quick)
-
-        delta = self.dst[None, :, :] - self.src[:, None, :]
-        delta[..., 2] += drop - rise
-        secs = time_of(delta, v_max, a_max)
-        for (i, j), segs in sorted(self.detours.items()):
-            total = segs.sum(axis=0)
-            total[2] = max(0.0, float(total[2]) - rise - drop)
-            secs[i, j] = float(time_of(total, v_max, a_max))
+        above the source to `drop` above the destination (a detour from there over the same
+        cruise height, or over the higher end). A straight leg takes `rest_time`, a detour
+        `path_time` of its `over_the_top` pieces; with `fastest`, both at `fastest_time`."""
+        lift = np.array([0.0, 0.0, rise])
+        sink = np.array([0.0, 0.0, drop])
+        delta = (self.dst + sink)[None, :, :] - (self.src + lift)[:, None, :]
+        secs = rest_time(delta, v_max, a_max, fastest)
+        if self.detours:
+            keys = sorted(self.detours)
+            ii = np.array([k[0] for k in keys], dtype=np.int64)
+            jj = np.array([k[1] for k in keys], dtype=np.int64)
+            cruise = np.array([self.detours[k] for k in keys], dtype=np.float64)
+            pieces = over_the_top(self.src[ii] + lift, self.dst[jj] + sink, cruise)
+            secs[ii, jj] = path_time(pieces, v_max, a_max, fastest)
         return periods(secs, period)
 
 
@@ -170,7 +177,7 @@ def leg_table(
     their straight length (for legs no candidate trip flies)."""
     m, n = src.shape[0], dst.shape[0]
     length = np.linalg.norm(dst[None, :, :] - src[:, None, :], axis=2)
-    detours: dict[tuple[int, int], FloatArray] = {}
+    detours: dict[tuple[int, int], float] = {}
     if obs.lo.shape[0] and m and n:
         in_src = np.all((obs.lo[None] <= src[:, None]) & (src[:, None] <= obs.hi[None]), axis=2)
         in_dst = np.all((obs.lo[None] <= dst[:, None]) & (dst[:, None] <= obs.hi[None]), axis=2)
@@ -183,8 +190,7 @@ def leg_table(
             hits &= ~(in_src[a] | in_dst[b])
             hit = hits.any(axis=1)
             for i, j in zip(a[hit].tolist(), b[hit].tolist(), strict=True):
-                pts = detour(src[i], dst[j], obs)
-                segs = np.abs(np.diff(np.stack(pts), axis=0))
-                detours[(i, j)] = segs
-                length[i, j] = float(np.linalg.norm(segs, axis=1).sum())
+                pts = np.stack(detour(src[i], dst[j], obs))
+                detours[(i, j)] = float(pts[:, 2].max())
+                length[i, j] = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum())
     return LegTable(src, dst, length, detours)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.assign.legs import DETOUR_MARGIN, LegTable, Obstacles, leg_table, periods
+from missionc.assign.legs import LegTable, leg_table, mission_obstacles, periods
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.vehicle.takeoff_landing import climb_periods, climb_top, flare_periods, flare_top
 
@@ -118,9 +118,7 @@ def _column_times(
 
 def geometry(mission: Mission) -> Geometry:
     """All leg lengths and per-drone leg times of a mission."""
-    boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
-    margin = max(DETOUR_MARGIN, mission.safety.epsilon)
-    obs = Obstacles.from_boxes(boxes, mission.workspace.hi[2], margin)
+    obs = mission_obstacles(mission)
     stations = np.array([s.box.center for s in mission.stations], dtype=np.float64).reshape(-1, 3)
     homes = np.array([h.box.center for h in mission.homes], dtype=np.float64).reshape(-1, 3)
     nodes = np.vstack([stations, homes])

@@ -2,9 +2,11 @@
 
 Input: a drone's `DroneWindows` and the mission's obstacles. Output: waypoint positions and
 velocities [N+1, 3]. Each leg is the assignment's leg shape (straight, or over the top of the
-obstacles it would cross, `missionc.assign.legs.detour`), its pieces timed in proportion to
-their leg-time estimate, each piece a rest-to-rest smoothstep; between legs the drone holds
-the leg's end point. Velocities follow from the positions through the primitive's recursion
+obstacles it would cross, `missionc.assign.legs.detour`), each piece a rest-to-rest smoothstep
+given its own share of the leg's time: in proportion to its `rest_time`, the rule the
+assignment timed the leg by (the sum of its pieces' `rest_time`, `path_time`), so a leg the
+plan gave that time flies each piece in at least its own; between legs the drone holds the
+leg's end point. Velocities follow from the positions through the primitive's recursion
 v_k = v_{k−1} + (15/8)·δ_k/T, so the guess satisfies the dynamics equalities exactly.
 """
 
@@ -13,18 +15,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.assign.legs import Obstacles, detour
+from missionc.assign.legs import Obstacles, detour, mission_obstacles
 from missionc.ir.mission import Drone, Mission
 from missionc.trajectory.box_windows import DroneWindows
-from missionc.vehicle.legtime import axis_time
+from missionc.vehicle.legtime import rest_time
 from missionc.vehicle.primitives import VELOCITY_GAIN
 
 FloatArray = NDArray[np.float64]
 
 
 def obstacle_set(mission: Mission) -> Obstacles:
-    boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
-    return Obstacles.from_boxes(boxes, mission.workspace.hi[2])
+    """The obstacle boxes the legs go over: the assignment's (`mission_obstacles`)."""
+    return mission_obstacles(mission)
 
 
 def _smoothstep(u: FloatArray) -> FloatArray:
@@ -38,7 +40,7 @@ def leg_path(
     """Positions at waypoints ka..kb of one leg ([kb − ka + 1, 3])."""
     pts = np.stack(detour(a, b, obs)) if obs.lo.shape[0] else np.stack([a, b])
     pieces = np.diff(pts, axis=0)
-    secs = axis_time(pieces, np.asarray(drone.v_max), np.asarray(drone.a_max))
+    secs = rest_time(pieces, np.asarray(drone.v_max), np.asarray(drone.a_max))
     secs = np.maximum(np.atleast_1d(secs), 1e-9)
     bounds = np.concatenate(([0.0], np.cumsum(secs))) / float(np.sum(secs))
     u = np.linspace(0.0, 1.0, kb - ka + 1)

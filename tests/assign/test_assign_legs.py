@@ -1,13 +1,17 @@
-"""Leg geometry: straight legs, detours over obstacle boxes, leg times in periods."""
+"""Leg geometry: straight legs, detours over obstacle boxes, leg times in periods (a detour's
+climb, level flight and descent each from rest to rest)."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 
 from missionc.assign.legs import Obstacles, leg_table, periods, segments_hit
-from missionc.vehicle.legtime import axis_time
+from missionc.vehicle.legtime import axis_time, fastest_time, rest_time
+
+FloatArray = NDArray[np.float64]
 
 
 def test_slab_test_hits_and_misses() -> None:
@@ -42,3 +46,52 @@ def test_leg_time_formula_and_rounding() -> None:
     assert math.isclose(float(axis_time(np.array([d, 0.0, 0.0]), v, a)), expect)
     assert int(periods(expect, 1.0)) == math.ceil(expect)
     assert int(periods(3.0, 1.0)) == 3
+
+
+def _tower() -> tuple[Obstacles, FloatArray, FloatArray]:
+    """A 30 m tower box between a low source and two destinations (one behind the tower, one
+    beside the source, in the clear)."""
+    obs = Obstacles.from_boxes([((48.0, -2.0, 0.0), (52.0, 2.0, 30.0))], top=80.0, margin=0.5)
+    src = np.array([[0.0, 0.0, 5.0]])
+    dst = np.array([[100.0, 0.0, 8.0], [0.0, 40.0, 5.0]])
+    return obs, src, dst
+
+
+def test_leg_over_a_tower_takes_its_climb_level_and_descent_one_after_another() -> None:
+    obs, src, dst = _tower()
+    v, a = np.array([8.0, 8.0, 3.0]), np.array([3.0, 3.0, 2.0])
+    tab = leg_table(src, dst, obs)
+    assert set(tab.detours) == {(0, 0)}
+    cruise = 30.5 + 1e-6
+    climb = float(rest_time(np.array([0.0, 0.0, cruise - 5.0]), v, a))
+    level = float(rest_time(np.array([100.0, 0.0, 0.0]), v, a))
+    down = float(rest_time(np.array([0.0, 0.0, cruise - 8.0]), v, a))
+    t = tab.times(v, a, 0.5)
+    assert t[0, 0] == int(periods(climb + level + down, 0.5))
+    # the summed travel moved at once (the axes together) would be much shorter
+    together = float(rest_time(np.array([100.0, 0.0, 2 * cruise - 13.0]), v, a))
+    assert t[0, 0] * 0.5 >= climb + level + down > together + 5.0
+    # the straight leg is the straight rest-to-rest estimate, as before
+    assert t[0, 1] == int(periods(rest_time(dst[1] - src[0], v, a), 0.5))
+    fast = tab.times(v, a, 0.5, fastest=True)
+    quick = sum(
+        float(fastest_time(np.array(d), v, a))
+        for d in ([0.0, 0.0, cruise - 5.0], [100.0, 0.0, 0.0], [0.0, 0.0, cruise - 8.0])
+    )
+    assert fast[0, 0] == int(periods(quick, 0.5))
+
+
+def test_take_off_climb_and_landing_flare_come_off_the_detour_ends() -> None:
+    obs, src, dst = _tower()
+    v, a = np.array([8.0, 8.0, 3.0]), np.array([3.0, 3.0, 2.0])
+    tab = leg_table(src, dst, obs)
+    cruise = 30.5 + 1e-6
+    secs = tab.times(v, a, 0.01, rise=4.0, drop=2.0, fastest=True)[0, 0] * 0.01
+    pieces = ([0.0, 0.0, cruise - 9.0], [100.0, 0.0, 0.0], [0.0, 0.0, cruise - 10.0])
+    expect = sum(float(fastest_time(np.array(d), v, a)) for d in pieces)
+    assert math.isclose(secs, expect, abs_tol=0.01)
+    # a climb above the cruise height: level at the climb's top, the descent the longer
+    high = tab.times(v, a, 0.01, rise=40.0, fastest=True)[0, 0] * 0.01
+    pieces = ([0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 0.0, 45.0 - 8.0])
+    expect = sum(float(fastest_time(np.array(d), v, a)) for d in pieces)
+    assert math.isclose(high, expect, abs_tol=0.01)
