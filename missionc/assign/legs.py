@@ -90,23 +90,51 @@ def _contains(obs: Obstacles, p: FloatArray) -> NDArray[np.bool_]:
     return np.asarray(np.all((obs.lo <= p) & (p <= obs.hi), axis=1), dtype=bool)
 
 
+def _footprint_span(
+    p: FloatArray, q: FloatArray, lo: FloatArray, hi: FloatArray
+) -> tuple[float, float]:
+    """The fractions of the way p → q (3,) where its ground track first enters and last
+    leaves the footprints (x, y) of the boxes [lo, hi] (b, 3) (0 and 1 when it never does)."""
+    d = q[:2] - p[:2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = (lo[:, :2] - p[:2]) / d
+        t2 = (hi[:, :2] - p[:2]) / d
+    flat = np.abs(d) < 1e-12
+    inside = (p[:2] >= lo[:, :2]) & (p[:2] <= hi[:, :2])
+    tmin = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2)).max(axis=1)
+    tmax = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2)).min(axis=1)
+    cross = tmax >= tmin
+    if not cross.any():
+        return 0.0, 1.0
+    return float(np.clip(tmin[cross].min(), 0.0, 1.0)), float(np.clip(tmax[cross].max(), 0.0, 1.0))
+
+
 def detour(p: FloatArray, q: FloatArray, obs: Obstacles) -> list[FloatArray]:
-    """The polyline from p to q over the top of the boxes the straight segment crosses."""
+    """The polyline from p to q over the top of the boxes the straight segment crosses: up to
+    a cruise height above them, level, down to q. The climb goes on while the drone flies
+    towards the boxes and the descent starts once past them (corners at the cruise height
+    where the ground track enters and leaves the boxes' footprints) when those slanted
+    pieces clear every box; else the climb and the descent are vertical, over p and q."""
     keep = ~(_contains(obs, p) | _contains(obs, q))
     obs = Obstacles(obs.lo[keep], obs.hi[keep], obs.top)
     hit = segments_hit(p[None], q[None], obs.lo, obs.hi)[0]
     if not hit.any():
         return [p, q]
+    over = hit.copy()
     z = max(float(obs.hi[hit, 2].max()) + 1e-6, float(p[2]), float(q[2]))
     for _ in range(len(obs.lo) + 1):
         a = np.array([p[0], p[1], z])
         b = np.array([q[0], q[1], z])
-        segs_p = np.stack([p, a, b])
-        segs_q = np.stack([a, b, q])
-        hits = segments_hit(segs_p, segs_q, obs.lo, obs.hi)
+        hits = segments_hit(np.stack([p, a, b]), np.stack([a, b, q]), obs.lo, obs.hi)
         if not hits.any():
             break
+        over |= hits.any(axis=0)
         z = max(z, float(obs.hi[hits.any(axis=0), 2].max()) + 1e-6)
+    t_in, t_out = _footprint_span(p, q, obs.lo[over], obs.hi[over])
+    ea = np.array([*(p[:2] + t_in * (q[:2] - p[:2])), z])
+    eb = np.array([*(p[:2] + t_out * (q[:2] - p[:2])), z])
+    if not segments_hit(np.stack([p, ea, eb]), np.stack([ea, eb, q]), obs.lo, obs.hi).any():
+        a, b = ea, eb
     pts = [p]
     for r in (a, b):
         if float(np.linalg.norm(r - pts[-1])) > 1e-9:
@@ -115,29 +143,49 @@ def detour(p: FloatArray, q: FloatArray, obs: Obstacles) -> list[FloatArray]:
     return pts
 
 
-def over_the_top(p: FloatArray, q: FloatArray, cruise: FloatArray) -> FloatArray:
-    """The pieces of legs p → q (…, 3) flown over the top at height `cruise` (…): per-axis
-    |Δ| (…, 3 pieces, 3) of the climb from p, the level flight and the descent to q; the
-    cruise is raised to the higher end when an end is above it (`detour`'s shape)."""
-    top = np.maximum(cruise, np.maximum(p[..., 2], q[..., 2]))
+def over_the_top(p: FloatArray, q: FloatArray, corners: FloatArray) -> FloatArray:
+    """The pieces of legs p → q (…, 3) flown over the top: per-axis |Δ| (…, 3 pieces, 3) of
+    the climb from p, the level flight and the descent to q, with `corners` (…, 3) the cruise
+    height and the fractions of the ground track where the level flight starts and ends
+    (`detour`'s shape); the cruise is raised to the higher end when an end is above it."""
+    top = np.maximum(corners[..., 0], np.maximum(p[..., 2], q[..., 2]))
+    flat = np.abs(q[..., :2] - p[..., :2])
+    t_in, t_out = corners[..., 1:2], corners[..., 2:3]
     pieces = np.zeros((*top.shape, 3, 3))
+    pieces[..., 0, :2] = t_in * flat
     pieces[..., 0, 2] = top - p[..., 2]
-    pieces[..., 1, :2] = np.abs(q[..., :2] - p[..., :2])
+    pieces[..., 1, :2] = (t_out - t_in) * flat
+    pieces[..., 2, :2] = (1.0 - t_out) * flat
     pieces[..., 2, 2] = top - q[..., 2]
     return pieces
+
+
+def detour_corners(
+    p: FloatArray, q: FloatArray, pts: list[FloatArray]
+) -> tuple[float, float, float]:
+    """A `detour` polyline's cruise height and the fractions of the ground track p → q where
+    its level flight starts and ends (for `over_the_top`)."""
+    z = float(max(r[2] for r in pts))
+    flat = float(np.linalg.norm(q[:2] - p[:2]))
+    level = [r for r in pts if abs(float(r[2]) - z) < 1e-9] or [pts[0]]
+    if flat < 1e-12:
+        return z, 0.0, 1.0
+    t = [float(np.linalg.norm(r[:2] - p[:2])) / flat for r in level]
+    return z, min(t), max(t)
 
 
 @dataclass(frozen=True, slots=True)
 class LegTable:
     """Legs from every point of `src` (m, 3) to every point of `dst` (n, 3).
 
-    `length` (m, n) in metres; `detours` holds the cruise height of each leg flown over the
-    top (`detour`), keyed by (i, j); the other legs are the straight `dst − src`."""
+    `length` (m, n) in metres; `detours` holds the corners of each leg flown over the top
+    (`detour_corners`: cruise height, where on the ground track the level flight starts and
+    ends), keyed by (i, j); the other legs are the straight `dst − src`."""
 
     src: FloatArray
     dst: FloatArray
     length: FloatArray
-    detours: dict[tuple[int, int], float]
+    detours: dict[tuple[int, int], tuple[float, float, float]]
 
     def times(
         self,
@@ -163,8 +211,8 @@ class LegTable:
             keys = sorted(self.detours)
             ii = np.array([k[0] for k in keys], dtype=np.int64)
             jj = np.array([k[1] for k in keys], dtype=np.int64)
-            cruise = np.array([self.detours[k] for k in keys], dtype=np.float64)
-            pieces = over_the_top(self.src[ii] + lift, self.dst[jj] + sink, cruise)
+            corners = np.array([self.detours[k] for k in keys], dtype=np.float64)
+            pieces = over_the_top(self.src[ii] + lift, self.dst[jj] + sink, corners)
             secs[ii, jj] = path_time(pieces, v_max, a_max, fastest)
         return periods(secs, period)
 
@@ -177,7 +225,7 @@ def leg_table(
     their straight length (for legs no candidate trip flies)."""
     m, n = src.shape[0], dst.shape[0]
     length = np.linalg.norm(dst[None, :, :] - src[:, None, :], axis=2)
-    detours: dict[tuple[int, int], float] = {}
+    detours: dict[tuple[int, int], tuple[float, float, float]] = {}
     if obs.lo.shape[0] and m and n:
         in_src = np.all((obs.lo[None] <= src[:, None]) & (src[:, None] <= obs.hi[None]), axis=2)
         in_dst = np.all((obs.lo[None] <= dst[:, None]) & (dst[:, None] <= obs.hi[None]), axis=2)
@@ -190,7 +238,7 @@ def leg_table(
             hits &= ~(in_src[a] | in_dst[b])
             hit = hits.any(axis=1)
             for i, j in zip(a[hit].tolist(), b[hit].tolist(), strict=True):
-                pts = np.stack(detour(src[i], dst[j], obs))
-                detours[(i, j)] = float(pts[:, 2].max())
-                length[i, j] = float(np.linalg.norm(np.diff(pts, axis=0), axis=1).sum())
+                pts = detour(src[i], dst[j], obs)
+                detours[(i, j)] = detour_corners(src[i], dst[j], pts)
+                length[i, j] = float(np.linalg.norm(np.diff(np.stack(pts), axis=0), axis=1).sum())
     return LegTable(src, dst, length, detours)

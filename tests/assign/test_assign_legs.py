@@ -29,8 +29,8 @@ def test_detour_goes_over_the_box_and_is_longer() -> None:
     tab = leg_table(src, dst, obs)
     assert (0, 0) in tab.detours and (0, 1) not in tab.detours
     assert math.isclose(tab.length[0, 1], 5.0)
-    # up 9.5 m to 10.5, across 10 m, down 9.5 m
-    assert math.isclose(tab.length[0, 0], 9.5 + 10.0 + 9.5, abs_tol=1e-4)
+    # up 9.5 m to 10.5 while flying 3.5 m to the box, across its 3 m, down 9.5 m in 3.5 m
+    assert math.isclose(tab.length[0, 0], 2 * math.hypot(3.5, 9.5) + 3.0, abs_tol=1e-4)
     t = tab.times(np.array([2.0, 2.0, 1.0]), np.array([1.0, 1.0, 1.0]), 1.0)
     straight = periods(
         axis_time(np.array([10.0, 0.0, 0.0]), np.array([2.0, 2, 1]), np.array([1.0, 1, 1])), 1.0
@@ -58,25 +58,27 @@ def _tower() -> tuple[Obstacles, FloatArray, FloatArray]:
 
 
 def test_leg_over_a_tower_takes_its_climb_level_and_descent_one_after_another() -> None:
+    """Each piece from rest to rest: at least the sum of the three pieces' times."""
     obs, src, dst = _tower()
     v, a = np.array([8.0, 8.0, 3.0]), np.array([3.0, 3.0, 2.0])
     tab = leg_table(src, dst, obs)
     assert set(tab.detours) == {(0, 0)}
     cruise = 30.5 + 1e-6
-    climb = float(rest_time(np.array([0.0, 0.0, cruise - 5.0]), v, a))
-    level = float(rest_time(np.array([100.0, 0.0, 0.0]), v, a))
-    down = float(rest_time(np.array([0.0, 0.0, cruise - 8.0]), v, a))
+    # climbing towards the tower, level over its 5 m (with the margin), descending past it
+    climb = float(rest_time(np.array([47.5, 0.0, cruise - 5.0]), v, a))
+    level = float(rest_time(np.array([5.0, 0.0, 0.0]), v, a))
+    down = float(rest_time(np.array([47.5, 0.0, cruise - 8.0]), v, a))
     t = tab.times(v, a, 0.5)
     assert t[0, 0] == int(periods(climb + level + down, 0.5))
     # the summed travel moved at once (the axes together) would be much shorter
     together = float(rest_time(np.array([100.0, 0.0, 2 * cruise - 13.0]), v, a))
-    assert t[0, 0] * 0.5 >= climb + level + down > together + 5.0
+    assert t[0, 0] * 0.5 >= climb + level + down > together + 2.0
     # the straight leg is the straight rest-to-rest estimate, as before
     assert t[0, 1] == int(periods(rest_time(dst[1] - src[0], v, a), 0.5))
     fast = tab.times(v, a, 0.5, fastest=True)
     quick = sum(
         float(fastest_time(np.array(d), v, a))
-        for d in ([0.0, 0.0, cruise - 5.0], [100.0, 0.0, 0.0], [0.0, 0.0, cruise - 8.0])
+        for d in ([47.5, 0.0, cruise - 5.0], [5.0, 0.0, 0.0], [47.5, 0.0, cruise - 8.0])
     )
     assert fast[0, 0] == int(periods(quick, 0.5))
 
@@ -87,11 +89,11 @@ def test_take_off_climb_and_landing_flare_come_off_the_detour_ends() -> None:
     tab = leg_table(src, dst, obs)
     cruise = 30.5 + 1e-6
     secs = tab.times(v, a, 0.01, rise=4.0, drop=2.0, fastest=True)[0, 0] * 0.01
-    pieces = ([0.0, 0.0, cruise - 9.0], [100.0, 0.0, 0.0], [0.0, 0.0, cruise - 10.0])
+    pieces = ([47.5, 0.0, cruise - 9.0], [5.0, 0.0, 0.0], [47.5, 0.0, cruise - 10.0])
     expect = sum(float(fastest_time(np.array(d), v, a)) for d in pieces)
     assert math.isclose(secs, expect, abs_tol=0.01)
     # a climb above the cruise height: level at the climb's top, the descent the longer
     high = tab.times(v, a, 0.01, rise=40.0, fastest=True)[0, 0] * 0.01
-    pieces = ([0.0, 0.0, 0.0], [100.0, 0.0, 0.0], [0.0, 0.0, 45.0 - 8.0])
+    pieces = ([47.5, 0.0, 0.0], [5.0, 0.0, 0.0], [47.5, 0.0, 45.0 - 8.0])
     expect = sum(float(fastest_time(np.array(d), v, a)) for d in pieces)
     assert math.isclose(high, expect, abs_tol=0.01)
