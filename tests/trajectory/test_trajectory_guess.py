@@ -29,10 +29,10 @@ def test_the_guess_of_a_detour_keeps_v_max_in_the_assignments_time() -> None:
     p, q = np.array([0.0, 0.0, 5.0]), np.array([100.0, 0.0, 8.0])
     k = int(leg_table(p[None], q[None], obs).times(v, a, period)[0, 0])
     assert k * period >= float(path_time(np.diff(np.stack(detour(p, q, obs)), axis=0), v, a))
-    path = leg_path(p, q, 0, k, drone, obs)
+    path = leg_path(p, q, 0, k, drone, obs, period)
     assert path[:, 2].max() > 30.5  # over the tower
     vel = velocities_from_positions(path, period)
     assert np.all(np.abs(vel).max(axis=0) <= v * 1.02)
     # the same leg in half the time would break them (the test can fail)
-    fast = velocities_from_positions(leg_path(p, q, 0, k // 2, drone, obs), period)
+    fast = velocities_from_positions(leg_path(p, q, 0, k // 2, drone, obs, period), period)
     assert np.any(np.abs(fast).max(axis=0) > v * 1.02)
