@@ -5,14 +5,19 @@ obstacle boxes. Output: leg lengths (metres) around the obstacles and leg times 
 periods T, from the per-axis estimate of METHOD.md (Mueller–Hehn–D'Andrea primitives).
 
 A leg is the straight segment when it clears every obstacle box expanded by `DETOUR_MARGIN`;
-otherwise it climbs vertically to a cruise height above every box it would cross, flies
-level and descends ("over the top"), raising the cruise height until all three segments
-clear the boxes. A straight leg is timed by `rest_time` (the per-axis estimate, never below
-`fastest_time`, the rest-to-rest flight the trajectory's primitives can achieve at best); a
-detoured leg by `path_time`, its climb, level flight and descent each from rest to rest (the
-trajectory must finish the climb before it crosses and cross before it descends: the summed
-per-axis travel moved at once would be too short a time for it). `over_the_top` gives those
-pieces, the trajectory's guess times them by the same rule.
+otherwise it goes over the top (`detour`): it climbs to a cruise height above every box it
+would cross, flies level and descends, raising the cruise height until all three segments
+clear the boxes. The climb reaches the cruise height where the ground track enters the
+boxes' footprints and the descent leaves it where the track leaves them, when those slanted
+pieces clear every box; else the climb and the descent are vertical.
+A straight leg is timed by `rest_time` (the per-axis estimate, never below `fastest_time`,
+the rest-to-rest flight the trajectory's primitives can achieve at best); a detoured leg by
+`travel_time` of its `over_the_top` pieces: the estimate of its summed per-axis travel, as
+one move with the axes together. The trajectory NLP blends the detour's corners, so that is
+the time it flies the leg in; timing the climb, level flight and descent each from rest to
+rest (a stop at every corner) only lengthened the plans and lowered ρ (docs/trajectory.md).
+The trajectory's guess splits the leg's time between the pieces in proportion to their
+`rest_time`.
 """
 
 from __future__ import annotations
@@ -27,7 +32,7 @@ from missionc.ir.mission import Mission
 from missionc.vehicle.clock import periods as periods
 from missionc.vehicle.legtime import axis_time as axis_time
 from missionc.vehicle.legtime import fastest_time as fastest_time
-from missionc.vehicle.legtime import path_time, rest_time
+from missionc.vehicle.legtime import rest_time, travel_time
 
 FloatArray = NDArray[np.float64]
 
@@ -202,7 +207,9 @@ class LegTable:
         the source, the landing flare to the destination): the leg is then flown from `rise`
         above the source to `drop` above the destination (a detour from there over the same
         cruise height, or over the higher end). A straight leg takes `rest_time`, a detour
-        `path_time` of its `over_the_top` pieces; with `fastest`, both at `fastest_time`."""
+        `travel_time` of its `over_the_top` pieces (the estimate of their summed per-axis
+        travel, flown as one move: the NLP blends the corners); with `fastest`, both at
+        `fastest_time`."""
         lift = np.array([0.0, 0.0, rise])
         sink = np.array([0.0, 0.0, drop])
         delta = (self.dst + sink)[None, :, :] - (self.src + lift)[:, None, :]
@@ -213,7 +220,7 @@ class LegTable:
             jj = np.array([k[1] for k in keys], dtype=np.int64)
             corners = np.array([self.detours[k] for k in keys], dtype=np.float64)
             pieces = over_the_top(self.src[ii] + lift, self.dst[jj] + sink, corners)
-            secs[ii, jj] = path_time(pieces, v_max, a_max, fastest)
+            secs[ii, jj] = travel_time(pieces, v_max, a_max, fastest)
         return periods(secs, period)
 
 

@@ -45,9 +45,9 @@ class Geometry:
     the leg from the centre and from the drone's pad. A leg leaving a station leaves room for
     the vertical take-off climb and a leg reaching a node for the landing flare, as the
     trajectory stage flies them (`missionc.vehicle.takeoff_landing.climb_periods`,
-    `flare_periods`): it takes at least those periods plus the flight from the column's top
-    to the flare's start (the fastest, `fastest_time`, on a straight leg; the estimate of
-    its pieces over the top), and one period more.
+    `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`;
+    over the top, of the leg's summed per-axis travel) from the column's top to the flare's
+    start, and one period more.
     `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
     `ready` (D,) is each drone's earliest first take-off in periods (its `available_from`
     rounded up)."""
@@ -107,19 +107,14 @@ def _column_times(
     flare: tuple[float, int],
 ) -> IntArray:
     """Leg times of `tab` in periods: the estimate, but with a take-off climb (height, periods;
-    height 0 for none) and a landing flare, at least their periods plus the flight between
-    the column's top and the flare's start, and one period more. That flight is the fastest
-    on a straight leg (the NLP moves its axes together, faster than the estimate); over the
-    top it takes the estimate of its pieces (`path_time`, as the guess flies them: a piece
-    cannot borrow time from the next without cutting the corner over the box)."""
+    height 0 for none) and a landing flare, at least their periods plus the fastest flight
+    between the column's top and the flare's start (`LegTable.times` with `fastest`: on a
+    leg over the top, of its summed per-axis travel, as the NLP flies it with its corners
+    blended), and one period more."""
     est = tab.times(v, a, period)
     if not (climb[0] or flare[0]):
         return est
     rest = tab.times(v, a, period, rise=climb[0], drop=flare[0], fastest=True)
-    if tab.detours:
-        over = tab.times(v, a, period, rise=climb[0], drop=flare[0])
-        ii, jj = np.array(sorted(tab.detours), dtype=np.int64).reshape(-1, 2).T
-        rest[ii, jj] = over[ii, jj]
     cols = (climb[1] if climb[0] else 0) + (flare[1] if flare[0] else 0)
     return np.asarray(np.maximum(est, cols + rest + 1), dtype=np.int64)
 

@@ -23,7 +23,7 @@ from missionc.replan.fleet_state import DroneState, position_at
 from missionc.replan.reassign import Candidate
 from missionc.trajectory.guess import obstacle_set
 from missionc.vehicle.clock import ceil_to_period, floor_to_period
-from missionc.vehicle.legtime import path_time
+from missionc.vehicle.legtime import travel_time
 from missionc.vehicle.takeoff_landing import landing_spot
 
 LANDED_TOLERANCE = 0.1
@@ -61,12 +61,12 @@ class Applied:
 
 def leg_seconds(mission: Mission, drone: str, a: Vec3, b: Vec3) -> float:
     """Seconds from rest at `a` to rest at `b` over the obstacles, as `LegTable.times` times
-    the leg: `path_time` of its pieces (one for a straight leg; a leg over the top climbs,
-    crosses and descends, each from rest to rest)."""
+    the leg: `travel_time` of its pieces (one for a straight leg; over the top, the estimate
+    of the summed per-axis travel of its climb, level flight and descent)."""
     d = mission.drone(drone)
     pts = detour(np.asarray(a), np.asarray(b), obstacle_set(mission))
     pieces = np.diff(np.stack(pts), axis=0)
-    return float(path_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max)))
+    return float(travel_time(pieces, np.asarray(d.v_max), np.asarray(d.a_max)))
 
 
 def with_homes(mission: Mission, homes: Mapping[str, str]) -> Mission:

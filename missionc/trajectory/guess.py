@@ -3,10 +3,12 @@
 Input: a drone's `DroneWindows` and the mission's obstacles. Output: waypoint positions and
 velocities [N+1, 3]. Each leg is the assignment's leg shape (straight, or over the top of the
 obstacles it would cross, `missionc.assign.legs.detour`), each piece flown from rest to rest
-with a trapezoid speed profile in its own share of the leg's time: in proportion to its
-`rest_time`, the rule the assignment timed the leg by (the sum of its pieces' `rest_time`,
-`path_time`), so a leg the plan gave that time flies each piece in at least its own; between
-legs the drone holds the leg's end point. The positions follow from the waypoint velocities
+with a trapezoid speed profile in its own share of the leg's time, in proportion to its
+`rest_time` (the assignment times a leg over the top by its summed per-axis travel,
+`travel_time`, less than the pieces' `rest_time` one after another: the trapezoid's ramps
+at the primitives' largest velocity step fly each piece in its share within v_max, where the
+estimate's 15/8 factor is for a smoothstep); between legs the drone holds the leg's end
+point. The positions follow from the waypoint velocities
 and the velocities from the positions through the primitive's recursion
 v_k = v_{k−1} + (15/8)·δ_k/T, so the guess satisfies the dynamics equalities exactly (and,
 with the time, v_max and a_max to a few per cent: smoothstep positions through the recursion

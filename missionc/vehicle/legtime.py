@@ -8,9 +8,11 @@ Input: displacements and per-axis velocity and acceleration limits. Output: seco
   trajectory NLP can fly at best;
 - `rest_time`: the rule a leg is timed by, the estimate but never below `fastest_time` (or
   `fastest_time` alone);
-- `path_time`: a polyline flown piece by piece from rest to rest (a leg over the top of
-  obstacles climbs, crosses and descends: the trajectory cannot move the axes together
-  there), the sum of its pieces' `rest_time`.
+- `travel_time`: a polyline (a leg over the top of obstacles: climb, level flight, descent)
+  timed as one straight move of its summed per-axis travel, `rest_time` of Σ|Δ| per axis.
+  The trajectory NLP blends the corners (it climbs while it still flies towards the boxes and
+  descends before it is past them), so it flies the whole leg at once; timing each piece
+  from rest to rest only added makespan (+4 to +217 s on the geometry sweep) and lowered ρ.
 The one copy: the assignment's leg table, the trajectory's guess, the replan's reach and the
 checker's horizon bound (a lower bound: the straight leg's estimate) all read it.
 """
@@ -64,12 +66,15 @@ def rest_time(
     return quick if fastest else np.asarray(np.maximum(axis_time(delta, v_max, a_max), quick))
 
 
-def path_time(
+def travel_time(
     pieces: FloatArray, v_max: FloatArray, a_max: FloatArray, fastest: bool = False
 ) -> FloatArray:
-    """Seconds of polylines flown piece by piece, each piece from rest to rest: `pieces`
-    (…, k, 3) per-axis displacements → (…) the sum of the pieces' `rest_time`."""
-    return np.asarray(rest_time(pieces, v_max, a_max, fastest).sum(axis=-1), dtype=np.float64)
+    """Seconds of polylines flown as one move: `pieces` (…, k, 3) per-axis displacements →
+    (…) `rest_time` of their summed per-axis travel Σ|Δ| (one piece: the straight leg's
+    `rest_time`). Not the pieces one after another from rest to rest: the NLP blends the
+    corners of a leg over the top, and this sum is the time it flies it in."""
+    travel = np.abs(pieces).sum(axis=-2)
+    return np.asarray(rest_time(travel, v_max, a_max, fastest), dtype=np.float64)
 
 
 def leg_time(a: Vec3, b: Vec3, v_max: Vec3, a_max: Vec3) -> float:

@@ -1,5 +1,5 @@
-"""Leg geometry: straight legs, detours over obstacle boxes, leg times in periods (a detour's
-climb, level flight and descent each from rest to rest)."""
+"""Leg geometry: straight legs, detours over obstacle boxes, leg times in periods (a detour
+timed as one move of its summed per-axis travel)."""
 
 from __future__ import annotations
 
@@ -57,29 +57,25 @@ def _tower() -> tuple[Obstacles, FloatArray, FloatArray]:
     return obs, src, dst
 
 
-def test_leg_over_a_tower_takes_its_climb_level_and_descent_one_after_another() -> None:
-    """Each piece from rest to rest: at least the sum of the three pieces' times."""
+def test_leg_over_a_tower_is_timed_by_its_summed_travel() -> None:
+    """The climb, level flight and descent as one move with the axes together (the NLP blends
+    the corners), shorter than the three pieces one after another from rest to rest."""
     obs, src, dst = _tower()
     v, a = np.array([8.0, 8.0, 3.0]), np.array([3.0, 3.0, 2.0])
     tab = leg_table(src, dst, obs)
     assert set(tab.detours) == {(0, 0)}
     cruise = 30.5 + 1e-6
     # climbing towards the tower, level over its 5 m (with the margin), descending past it
-    climb = float(rest_time(np.array([47.5, 0.0, cruise - 5.0]), v, a))
-    level = float(rest_time(np.array([5.0, 0.0, 0.0]), v, a))
-    down = float(rest_time(np.array([47.5, 0.0, cruise - 8.0]), v, a))
-    t = tab.times(v, a, 0.5)
-    assert t[0, 0] == int(periods(climb + level + down, 0.5))
-    # the summed travel moved at once (the axes together) would be much shorter
+    pieces = ([47.5, 0.0, cruise - 5.0], [5.0, 0.0, 0.0], [47.5, 0.0, cruise - 8.0])
     together = float(rest_time(np.array([100.0, 0.0, 2 * cruise - 13.0]), v, a))
-    assert t[0, 0] * 0.5 >= climb + level + down > together + 2.0
+    t = tab.times(v, a, 0.5)
+    assert t[0, 0] == int(periods(together, 0.5))
+    one_by_one = sum(float(rest_time(np.array(d), v, a)) for d in pieces)
+    assert together < one_by_one
     # the straight leg is the straight rest-to-rest estimate, as before
     assert t[0, 1] == int(periods(rest_time(dst[1] - src[0], v, a), 0.5))
     fast = tab.times(v, a, 0.5, fastest=True)
-    quick = sum(
-        float(fastest_time(np.array(d), v, a))
-        for d in ([47.5, 0.0, cruise - 5.0], [5.0, 0.0, 0.0], [47.5, 0.0, cruise - 8.0])
-    )
+    quick = float(fastest_time(np.array([100.0, 0.0, 2 * cruise - 13.0]), v, a))
     assert fast[0, 0] == int(periods(quick, 0.5))
 
 
@@ -89,11 +85,9 @@ def test_take_off_climb_and_landing_flare_come_off_the_detour_ends() -> None:
     tab = leg_table(src, dst, obs)
     cruise = 30.5 + 1e-6
     secs = tab.times(v, a, 0.01, rise=4.0, drop=2.0, fastest=True)[0, 0] * 0.01
-    pieces = ([47.5, 0.0, cruise - 9.0], [5.0, 0.0, 0.0], [47.5, 0.0, cruise - 10.0])
-    expect = sum(float(fastest_time(np.array(d), v, a)) for d in pieces)
+    expect = float(fastest_time(np.array([100.0, 0.0, (cruise - 9.0) + (cruise - 10.0)]), v, a))
     assert math.isclose(secs, expect, abs_tol=0.01)
-    # a climb above the cruise height: level at the climb's top, the descent the longer
+    # a climb above the cruise height: level at the climb's top, then the whole descent
     high = tab.times(v, a, 0.01, rise=40.0, fastest=True)[0, 0] * 0.01
-    pieces = ([47.5, 0.0, 0.0], [5.0, 0.0, 0.0], [47.5, 0.0, 45.0 - 8.0])
-    expect = sum(float(fastest_time(np.array(d), v, a)) for d in pieces)
+    expect = float(fastest_time(np.array([100.0, 0.0, 45.0 - 8.0]), v, a))
     assert math.isclose(high, expect, abs_tol=0.01)

@@ -13,7 +13,7 @@ import numpy as np
 from missionc.assign.legs import Obstacles, detour, leg_table
 from missionc.check.mission_file import load_mission
 from missionc.trajectory.guess import leg_path, velocities_from_positions
-from missionc.vehicle.legtime import path_time
+from missionc.vehicle.legtime import travel_time
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 
@@ -28,7 +28,8 @@ def test_the_guess_of_a_detour_keeps_v_max_in_the_assignments_time() -> None:
     obs = Obstacles.from_boxes([((48.0, -2.0, 0.0), (52.0, 2.0, 30.0))], top=80.0, margin=0.5)
     p, q = np.array([0.0, 0.0, 5.0]), np.array([100.0, 0.0, 8.0])
     k = int(leg_table(p[None], q[None], obs).times(v, a, period)[0, 0])
-    assert k * period >= float(path_time(np.diff(np.stack(detour(p, q, obs)), axis=0), v, a))
+    pieces = np.diff(np.stack(detour(p, q, obs)), axis=0)
+    assert k * period >= float(travel_time(pieces, v, a)) > (k - 1) * period
     path = leg_path(p, q, 0, k, drone, obs, period)
     assert path[:, 2].max() > 30.5  # over the tower
     vel = velocities_from_positions(path, period)
