@@ -5,47 +5,40 @@ obstacle boxes. Output: leg lengths (metres) around the obstacles and leg times 
 periods T, from the per-axis estimate of METHOD.md (Mueller–Hehn–D'Andrea primitives).
 
 A leg is the straight segment when it clears every obstacle box expanded by `DETOUR_MARGIN`;
-otherwise it climbs vertically to a cruise height above every box it would cross, flies
-level and descends ("over the top"), raising the cruise height until all three segments
-clear the boxes. The time of a detoured leg is the per-axis estimate of its summed per-axis
-travel (the axes move together, as in the straight case). No leg is timed below
-`fastest_time`, the rest-to-rest flight the trajectory's primitives can achieve at best (the
-estimate's acceleration term is below it on short legs at low acceleration limits).
+otherwise it goes over the top (`detour`): it climbs to a cruise height above every box it
+would cross, flies level and descends, raising the cruise height until all three segments
+clear the boxes. The climb reaches the cruise height where the ground track enters the
+boxes' footprints and the descent leaves it where the track leaves them, when those slanted
+pieces clear every box; else the climb and the descent are vertical.
+A straight leg is timed by `rest_time` (the per-axis estimate, never below `fastest_time`,
+the rest-to-rest flight the trajectory's primitives can achieve at best); a detoured leg by
+`travel_time` of its `over_the_top` pieces: the estimate of its summed per-axis travel, as
+one move with the axes together. The trajectory NLP blends the detour's corners, so that is
+the time it flies the leg in; timing the climb, level flight and descent each from rest to
+rest (a stop at every corner) only lengthened the plans and lowered ρ (docs/trajectory.md).
+The trajectory's guess splits the leg's time between the pieces in proportion to their
+`rest_time`.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-# The clock's and the vehicle's leg-time estimate, named here for the assignment's modules.
+# The clock's and the vehicle's leg-time rules, named here for the assignment's modules.
+from missionc.ir.mission import Mission
 from missionc.vehicle.clock import periods as periods
 from missionc.vehicle.legtime import axis_time as axis_time
+from missionc.vehicle.legtime import fastest_time as fastest_time
+from missionc.vehicle.legtime import rest_time, travel_time
 
 FloatArray = NDArray[np.float64]
 
 DETOUR_MARGIN = 0.1
 """Default metres kept between a detour and the obstacle box it goes over (the boxes of
 towers and wires already include their clearance)."""
-
-STEP_DV = 15.0 / 8.0 * math.sqrt(3.0) / 5.0
-"""Largest velocity change per period of the trajectory's primitives, in units of a_max·T
-(v_k = v_{k−1} + (15/8)·δ/T with |δ| ≤ a_max·T²·√3/5)."""
-
-
-def fastest_time(delta: FloatArray, v_max: FloatArray, a_max: FloatArray) -> FloatArray:
-    """Seconds to move |delta| (…, 3) per axis from rest to rest at best, maximum over the axes:
-    the trapezoid profile at v_max with the primitives' largest acceleration
-    `STEP_DV`·a_max (what the trajectory NLP can fly; `axis_time` is an estimate above it)."""
-    d = np.abs(delta)
-    acc = STEP_DV * a_max
-    cruise = d >= v_max * v_max / acc
-    with np.errstate(invalid="ignore"):
-        t = np.where(cruise, d / v_max + v_max / acc, 2.0 * np.sqrt(d / acc))
-    return np.asarray(t.max(axis=-1), dtype=np.float64)
 
 
 def segments_hit(p: FloatArray, q: FloatArray, lo: FloatArray, hi: FloatArray) -> NDArray[np.bool_]:
@@ -89,28 +82,64 @@ class Obstacles:
         return Obstacles(lo, hi, top)
 
 
+def mission_obstacles(mission: Mission) -> Obstacles:
+    """The mission's obstacle boxes expanded by the larger of `DETOUR_MARGIN` and ε (a leg
+    over the top keeps the robustness margin), under the workspace's ceiling."""
+    boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
+    margin = max(DETOUR_MARGIN, mission.safety.epsilon)
+    return Obstacles.from_boxes(boxes, mission.workspace.hi[2], margin)
+
+
 def _contains(obs: Obstacles, p: FloatArray) -> NDArray[np.bool_]:
     """Boxes whose closed expanded extent holds p (ignored for legs from or to p)."""
     return np.asarray(np.all((obs.lo <= p) & (p <= obs.hi), axis=1), dtype=bool)
 
 
+def _footprint_span(
+    p: FloatArray, q: FloatArray, lo: FloatArray, hi: FloatArray
+) -> tuple[float, float]:
+    """The fractions of the way p → q (3,) where its ground track first enters and last
+    leaves the footprints (x, y) of the boxes [lo, hi] (b, 3) (0 and 1 when it never does)."""
+    d = q[:2] - p[:2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t1 = (lo[:, :2] - p[:2]) / d
+        t2 = (hi[:, :2] - p[:2]) / d
+    flat = np.abs(d) < 1e-12
+    inside = (p[:2] >= lo[:, :2]) & (p[:2] <= hi[:, :2])
+    tmin = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(t1, t2)).max(axis=1)
+    tmax = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(t1, t2)).min(axis=1)
+    cross = tmax >= tmin
+    if not cross.any():
+        return 0.0, 1.0
+    return float(np.clip(tmin[cross].min(), 0.0, 1.0)), float(np.clip(tmax[cross].max(), 0.0, 1.0))
+
+
 def detour(p: FloatArray, q: FloatArray, obs: Obstacles) -> list[FloatArray]:
-    """The polyline from p to q over the top of the boxes the straight segment crosses."""
+    """The polyline from p to q over the top of the boxes the straight segment crosses: up to
+    a cruise height above them, level, down to q. The climb goes on while the drone flies
+    towards the boxes and the descent starts once past them (corners at the cruise height
+    where the ground track enters and leaves the boxes' footprints) when those slanted
+    pieces clear every box; else the climb and the descent are vertical, over p and q."""
     keep = ~(_contains(obs, p) | _contains(obs, q))
     obs = Obstacles(obs.lo[keep], obs.hi[keep], obs.top)
     hit = segments_hit(p[None], q[None], obs.lo, obs.hi)[0]
     if not hit.any():
         return [p, q]
+    over = hit.copy()
     z = max(float(obs.hi[hit, 2].max()) + 1e-6, float(p[2]), float(q[2]))
     for _ in range(len(obs.lo) + 1):
         a = np.array([p[0], p[1], z])
         b = np.array([q[0], q[1], z])
-        segs_p = np.stack([p, a, b])
-        segs_q = np.stack([a, b, q])
-        hits = segments_hit(segs_p, segs_q, obs.lo, obs.hi)
+        hits = segments_hit(np.stack([p, a, b]), np.stack([a, b, q]), obs.lo, obs.hi)
         if not hits.any():
             break
+        over |= hits.any(axis=0)
         z = max(z, float(obs.hi[hits.any(axis=0), 2].max()) + 1e-6)
+    t_in, t_out = _footprint_span(p, q, obs.lo[over], obs.hi[over])
+    ea = np.array([*(p[:2] + t_in * (q[:2] - p[:2])), z])
+    eb = np.array([*(p[:2] + t_out * (q[:2] - p[:2])), z])
+    if not segments_hit(np.stack([p, ea, eb]), np.stack([ea, eb, q]), obs.lo, obs.hi).any():
+        a, b = ea, eb
     pts = [p]
     for r in (a, b):
         if float(np.linalg.norm(r - pts[-1])) > 1e-9:
@@ -119,17 +148,49 @@ def detour(p: FloatArray, q: FloatArray, obs: Obstacles) -> list[FloatArray]:
     return pts
 
 
+def over_the_top(p: FloatArray, q: FloatArray, corners: FloatArray) -> FloatArray:
+    """The pieces of legs p → q (…, 3) flown over the top: per-axis |Δ| (…, 3 pieces, 3) of
+    the climb from p, the level flight and the descent to q, with `corners` (…, 3) the cruise
+    height and the fractions of the ground track where the level flight starts and ends
+    (`detour`'s shape); the cruise is raised to the higher end when an end is above it."""
+    top = np.maximum(corners[..., 0], np.maximum(p[..., 2], q[..., 2]))
+    flat = np.abs(q[..., :2] - p[..., :2])
+    t_in, t_out = corners[..., 1:2], corners[..., 2:3]
+    pieces = np.zeros((*top.shape, 3, 3))
+    pieces[..., 0, :2] = t_in * flat
+    pieces[..., 0, 2] = top - p[..., 2]
+    pieces[..., 1, :2] = (t_out - t_in) * flat
+    pieces[..., 2, :2] = (1.0 - t_out) * flat
+    pieces[..., 2, 2] = top - q[..., 2]
+    return pieces
+
+
+def detour_corners(
+    p: FloatArray, q: FloatArray, pts: list[FloatArray]
+) -> tuple[float, float, float]:
+    """A `detour` polyline's cruise height and the fractions of the ground track p → q where
+    its level flight starts and ends (for `over_the_top`)."""
+    z = float(max(r[2] for r in pts))
+    flat = float(np.linalg.norm(q[:2] - p[:2]))
+    level = [r for r in pts if abs(float(r[2]) - z) < 1e-9] or [pts[0]]
+    if flat < 1e-12:
+        return z, 0.0, 1.0
+    t = [float(np.linalg.norm(r[:2] - p[:2])) / flat for r in level]
+    return z, min(t), max(t)
+
+
 @dataclass(frozen=True, slots=True)
 class LegTable:
     """Legs from every point of `src` (m, 3) to every point of `dst` (n, 3).
 
-    `length` (m, n) in metres; `deltas` holds per-axis |Δ| of each segment of the detoured
-    legs, keyed by (i, j); straight legs use `dst − src`."""
+    `length` (m, n) in metres; `detours` holds the corners of each leg flown over the top
+    (`detour_corners`: cruise height, where on the ground track the level flight starts and
+    ends), keyed by (i, j); the other legs are the straight `dst − src`."""
 
     src: FloatArray
     dst: FloatArray
     length: FloatArray
-    detours: dict[tuple[int, int], FloatArray]
+    detours: dict[tuple[int, int], tuple[float, float, float]]
 
     def times(
         self,
@@ -144,21 +205,22 @@ class LegTable:
 
         `rise` and `drop` (metres) are vertical moves timed apart (the take-off climb from
         the source, the landing flare to the destination): the leg is then flown from `rise`
-        above the source to `drop` above the destination. With `fastest`, the times are
-        `fastest_time`; else the `axis_time` estimate, but never below `fastest_time` (the
-        estimate's acceleration term is below what the primitives can fly)."""
-
-        def time_of(d: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray:
-            quick = fastest_time(d, v, a)
-            return quick if fastest else np.maximum(axis_time(d, v, a), quick)
-
-        delta = self.dst[None, :, :] - self.src[:, None, :]
-        delta[..., 2] += drop - rise
-        secs = time_of(delta, v_max, a_max)
-        for (i, j), segs in sorted(self.detours.items()):
-            total = segs.sum(axis=0)
-            total[2] = max(0.0, float(total[2]) - rise - drop)
-            secs[i, j] = float(time_of(total, v_max, a_max))
+        above the source to `drop` above the destination (a detour from there over the same
+        cruise height, or over the higher end). A straight leg takes `rest_time`, a detour
+        `travel_time` of its `over_the_top` pieces (the estimate of their summed per-axis
+        travel, flown as one move: the NLP blends the corners); with `fastest`, both at
+        `fastest_time`."""
+        lift = np.array([0.0, 0.0, rise])
+        sink = np.array([0.0, 0.0, drop])
+        delta = (self.dst + sink)[None, :, :] - (self.src + lift)[:, None, :]
+        secs = rest_time(delta, v_max, a_max, fastest)
+        if self.detours:
+            keys = sorted(self.detours)
+            ii = np.array([k[0] for k in keys], dtype=np.int64)
+            jj = np.array([k[1] for k in keys], dtype=np.int64)
+            corners = np.array([self.detours[k] for k in keys], dtype=np.float64)
+            pieces = over_the_top(self.src[ii] + lift, self.dst[jj] + sink, corners)
+            secs[ii, jj] = travel_time(pieces, v_max, a_max, fastest)
         return periods(secs, period)
 
 
@@ -170,7 +232,7 @@ def leg_table(
     their straight length (for legs no candidate trip flies)."""
     m, n = src.shape[0], dst.shape[0]
     length = np.linalg.norm(dst[None, :, :] - src[:, None, :], axis=2)
-    detours: dict[tuple[int, int], FloatArray] = {}
+    detours: dict[tuple[int, int], tuple[float, float, float]] = {}
     if obs.lo.shape[0] and m and n:
         in_src = np.all((obs.lo[None] <= src[:, None]) & (src[:, None] <= obs.hi[None]), axis=2)
         in_dst = np.all((obs.lo[None] <= dst[:, None]) & (dst[:, None] <= obs.hi[None]), axis=2)
@@ -184,7 +246,6 @@ def leg_table(
             hit = hits.any(axis=1)
             for i, j in zip(a[hit].tolist(), b[hit].tolist(), strict=True):
                 pts = detour(src[i], dst[j], obs)
-                segs = np.abs(np.diff(np.stack(pts), axis=0))
-                detours[(i, j)] = segs
-                length[i, j] = float(np.linalg.norm(segs, axis=1).sum())
+                detours[(i, j)] = detour_corners(src[i], dst[j], pts)
+                length[i, j] = float(np.linalg.norm(np.diff(np.stack(pts), axis=0), axis=1).sum())
     return LegTable(src, dst, length, detours)

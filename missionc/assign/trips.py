@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.assign.legs import DETOUR_MARGIN, LegTable, Obstacles, leg_table, periods
+from missionc.assign.legs import LegTable, leg_table, mission_obstacles, periods
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.vehicle.takeoff_landing import climb_periods, climb_top, flare_periods, flare_top
 
@@ -48,8 +48,9 @@ class Geometry:
     the leg from the centre and from the drone's pad. A leg leaving a station leaves room for
     the vertical take-off climb and a leg reaching a node for the landing flare, as the
     trajectory stage flies them (`missionc.vehicle.takeoff_landing.climb_periods`,
-    `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`)
-    from the column's top to the flare's start, and one period more.
+    `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`;
+    over the top, of the leg's summed per-axis travel) from the column's top to the flare's
+    start, and one period more.
     `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
     `ready` (D,) is each drone's earliest first take-off in periods (its `available_from`
     rounded up). `checked` (n, n) marks the target-to-target legs tested against the
@@ -113,7 +114,9 @@ def _column_times(
 ) -> IntArray:
     """Leg times of `tab` in periods: the estimate, but with a take-off climb (height, periods;
     height 0 for none) and a landing flare, at least their periods plus the fastest flight
-    between the column's top and the flare's start, and one period more."""
+    between the column's top and the flare's start (`LegTable.times` with `fastest`: on a
+    leg over the top, of its summed per-axis travel, as the NLP flies it with its corners
+    blended), and one period more."""
     est = tab.times(v, a, period)
     if not (climb[0] or flare[0]):
         return est
@@ -124,9 +127,7 @@ def _column_times(
 
 def geometry(mission: Mission) -> Geometry:
     """All leg lengths and per-drone leg times of a mission."""
-    boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
-    margin = max(DETOUR_MARGIN, mission.safety.epsilon)
-    obs = Obstacles.from_boxes(boxes, mission.workspace.hi[2], margin)
+    obs = mission_obstacles(mission)
     stations = np.array([s.box.center for s in mission.stations], dtype=np.float64).reshape(-1, 3)
     homes = np.array([h.box.center for h in mission.homes], dtype=np.float64).reshape(-1, 3)
     nodes = np.vstack([stations, homes])
