@@ -33,9 +33,6 @@ FloatArray = NDArray[np.float64]
 SUBSET_BUDGET = 40_000
 NEAR_STATIONS = 2
 MAX_PERMUTED = 6
-CHECKED_REACH = 3
-"""Target-to-target legs are tested against the obstacles between targets fewer than this
-many capacities apart in line order (the routing heuristic may fly any of them)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,8 +51,8 @@ class Geometry:
     `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
     `ready` (D,) is each drone's earliest first take-off in periods (its `available_from`
     rounded up). `checked` (n, n) marks the target-to-target legs tested against the
-    obstacles (ranks closer than `CHECKED_REACH` capacities, or the trip window if wider);
-    the others keep their straight length and must not be flown."""
+    obstacles (ranks closer than the trip window: each costs a detour search, about 6 ms
+    where it crosses a box); the others keep their straight length and must not be flown."""
 
     node_names: tuple[str, ...]
     n_stations: int
@@ -137,8 +134,7 @@ def geometry(mission: Mission) -> Geometry:
     rank = _rank(mission, targets)
     cap = max((d.capacity for d in mission.drones), default=1)
     w = _window(len(mission.targets), min(cap, len(mission.targets))) if len(targets) else 0
-    reach = max(w, CHECKED_REACH * cap, 1)
-    checked = np.abs(rank[:, None] - rank[None, :]) < reach
+    checked = np.abs(rank[:, None] - rank[None, :]) < max(w, 1)
     tt_tab = leg_table(targets, targets, obs, checked)
     tn_tab = leg_table(targets, nodes, obs)
     sn_tab = leg_table(stations, nodes, obs)

@@ -73,18 +73,22 @@ def canonical_text(rel: str, data: bytes) -> str:
 
 
 def _item_budget(folder: Path) -> None:
-    """A pilot can check every mission on a tablet: 27 rows (home included) for three
-    diverters, two more per further diverter (hold and release), whatever the firmware.
-    The 27 leave room for the speed changes of a short steep climb to the nearest diverter
-    beside other drones' climbs (line_1span's d1 and d2 first sorties: there the one-speed
-    schedule strays up to 6 m at equal times where the room to the other drones is 0.5–2 m,
-    so the climb is cut at timed waypoints, each a waypoint and a DO_CHANGE_SPEED)."""
+    """A pilot can check every mission on a tablet: 25 rows (home included) for three
+    diverters, two more per further diverter (hold and release), whatever the firmware,
+    not counting the speed changes (DO_CHANGE_SPEED, 178): those belong to the legs they
+    precede, at most one each. A steep climb beside other drones' climbs is cut at timed
+    waypoints whose speeds keep the separation (line_1span's first sorties: the room to the
+    other drones is 0.5–2 m there), so a leg may need one; the firmware limits are 700 and
+    2000 items."""
     manifest = json.loads((folder / "manifest.json").read_text())
     for drone in manifest["plan"]["drones"].values():
         for s in drone["sorties"]:
             rows = (folder / s["files"]["waypoints"]).read_text().splitlines()[1:]
             assert len(rows) == s["export"]["items"] + 1
-            assert len(rows) <= 27 + 2 * (len(s["targets"]) - 3), s["files"]["waypoints"]
+            commands = [int(r.split("\t")[3]) for r in rows]
+            speeds = commands.count(178)
+            assert speeds <= commands.count(16) + 1, s["files"]["waypoints"]
+            assert len(rows) - speeds <= 25 + 2 * (len(s["targets"]) - 3), s["files"]["waypoints"]
 
 
 @pytest.mark.parametrize("mission", FIXTURES)
