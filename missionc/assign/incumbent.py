@@ -73,9 +73,9 @@ class Budget:
 
     @staticmethod
     def for_size(n_targets: int, deadline: float) -> Budget:
-        """The default work for a mission of `n_targets` (more targets, fewer iterations:
-        each costs more)."""
-        its = int(np.clip(150_000 // max(n_targets, 1), 1_000, 8_000))
+        """The default work for a mission of `n_targets`: 200 iterations a target up to 750
+        targets' worth of 200 (each iteration costs more on a larger mission), 500 to 8,000."""
+        its = int(np.clip(min(150_000 // max(n_targets, 1), 200 * n_targets), 500, 8_000))
         return Budget(its, max(500, its // 3), deadline)
 
 

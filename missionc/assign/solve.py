@@ -356,8 +356,12 @@ def _plan_of_fleet(
     mission: Mission, geo: Geometry, pool: TripPool, reserves: bool, deadline: float, gap: float
 ) -> tuple[TripPool, Outcome]:
     """Heuristic, then the master seeded with its plan; the better plan, and the best
-    bound of the mission for this fleet."""
-    pool, inc = _heuristic(mission, geo, pool, reserves, deadline)
+    bound of the mission for this fleet. A small pool holding every trip needs no
+    heuristic: the master over it is exact."""
+    exact = pool.complete and len(pool) * len(mission.drones) <= JOINT_LIMIT
+    inc = None
+    if not exact:  # over a small complete pool the master is exact: nothing to seed
+        pool, inc = _heuristic(mission, geo, pool, reserves, deadline)
     seed = _pairs(inc.chosen) if inc is not None else ()
     if len(pool) * len(mission.drones) <= JOINT_LIMIT:
         out = _joint(mission, geo, pool, reserves, deadline, gap, seed)
