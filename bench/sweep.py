@@ -9,14 +9,16 @@ the new wire model (`bench.geometry_margins`), and the counts per class.
 Each mission (`mission_yaml`) has 1–3 spans of 150–450 m along a line that bends by up to
 60° at each tower (any heading), towers 25–60 m high standing on ground whose altitude
 varies by up to ±15 m (each tower's `u`), one or two shield wires with sag and the phase
-conductors below them (the default single-circuit tower, or a flat three-phase arm under
-two shield wires), diverter spacing 8–25 m, 2–4 stations on both sides of the line, each
-on its own ground (the line's ground where it stands), 2–8 drones (some reserve) of
-capacity 2–6, horizons from tight to generous, objective distance or makespan, firmware
-ArduPilot or PX4, altitudes relative or AMSL, and sometimes an event. The same (seed,
-index) always gives the same text. Each build runs in its own process (`--one FILE OUT`)
-under a time limit — verified by the exact verifier, its autopilot paths re-checked
-(MC501) — and its outcome is one of
+conductors below them (the default single-circuit tower, or a flat three-phase arm under two
+shield wires), diverter spacing 8–25 m, 2–4 stations on both sides of the line, each on its
+own ground (the line's ground where it stands), 2–8 drones (some reserve) of capacity 2–6,
+horizons from tight to generous, objective distance or makespan, firmware ArduPilot or PX4,
+altitudes relative or AMSL, and sometimes an event. The same (seed, index) always gives the
+same text. Other ranges (`Ranges`: more spans and targets, one station, a capacity per
+drone, drones available late) serve the assignment benchmark (`bench.assign_cases`); the
+default ranges are the sweep's and give the same texts as before. Each build runs in its own
+process (`--one FILE OUT`) under a time limit — verified by the exact verifier, its
+autopilot paths re-checked (MC501) — and its outcome is one of
 - `verified`: the build wrote its folder with a satisfied verdict;
 - `diag:<code>`: a clean diagnostic (a MissionError), e.g. MC301 when the horizon is short;
   its stage is `check` (MC2xx), `assign` (MC3xx: no plan), `trajectory` (MC4xx) or `emit`;
@@ -43,6 +45,33 @@ MAX_TARGETS = 40
 """Diverters per mission at most (spacing is widened, then spans dropped, to stay below)."""
 STAGES = {"1": "check", "2": "check", "3": "assign", "4": "trajectory", "5": "emit", "6": "replan"}
 """The stage of a diagnostic code's hundreds."""
+
+
+@dataclass(frozen=True)
+class Ranges:
+    """What `mission_yaml` draws from; the defaults are the geometry sweep's."""
+
+    spans: tuple[int, ...] = (1, 2, 2, 3, 3)
+    """Span counts to choose from (before spans are dropped to stay within `max_targets`)."""
+    stations: tuple[int, ...] = (2, 2, 3, 4)
+    wires: tuple[int, ...] = (1, 1, 2)
+    """Shield wire counts to choose from."""
+    max_targets: int = MAX_TARGETS
+    max_horizon: float = 1200.0
+    """Largest horizon (s); the smallest is 150 s."""
+    mixed_capacity: bool = False
+    """Each drone its own capacity in 2–6 (otherwise one for the fleet)."""
+    ready: bool = False
+    """About half the drones available late (`available_from`), up to half the estimated
+    work per drone, the horizon lengthened by their mean wait."""
+    events: bool = True
+    time_limit: float = 30.0
+    """The mission's `solver.assignment.time_limit` (s)."""
+    prefix: str = "sweep"
+    """Mission names are `{prefix}_{seed}_{index:03d}`."""
+
+
+SWEEP = Ranges()
 
 
 @dataclass(frozen=True)
@@ -74,10 +103,12 @@ def _ground(pts: list[tuple[float, float]], bases: list[float], x: float, y: flo
     return best[1]
 
 
-def _wires(rng: random.Random) -> tuple[list[tuple[str, float]], list[str]]:
-    """Shield wires (name, lateral) and the conductor lines of the section (none: the
-    default single-circuit tower)."""
-    if rng.choice((1, 1, 2)) == 1:
+def _wires(
+    rng: random.Random, counts: tuple[int, ...]
+) -> tuple[list[tuple[str, float]], list[str]]:
+    """Shield wires (name, lateral), as many as one of `counts` (1 or 2), and the conductor
+    lines of the section (none: the default single-circuit tower)."""
+    if rng.choice(counts) == 1:
         return [("sw", 0.0)], []
     lateral = round(rng.uniform(2.5, 5.0), 1)
     wires = [("swl", lateral), ("swr", -lateral)]
@@ -91,24 +122,27 @@ def _wires(rng: random.Random) -> tuple[list[tuple[str, float]], list[str]]:
     ]
 
 
-def mission_yaml(seed: int, index: int) -> Generated:
-    """The mission text of sweep member `index` of `seed` (see the module docstring)."""
+def mission_yaml(seed: int, index: int, ranges: Ranges = SWEEP) -> Generated:
+    """The mission text of member `index` of `seed` drawn from `ranges` (see the module
+    docstring). Draws outside the sweep's ranges come from a second generator, so that the
+    sweep's own draws stay in their order."""
     rng = random.Random(seed * 100_003 + index)
-    name = f"sweep_{seed}_{index:03d}"
-    n_spans = rng.choice((1, 2, 2, 3, 3))
+    extra = random.Random(f"{ranges.prefix}-{seed}-{index}")
+    name = f"{ranges.prefix}_{seed}_{index:03d}"
+    n_spans = rng.choice(ranges.spans)
     lengths = [rng.uniform(150, 450) for _ in range(n_spans)]
     heading = rng.choice((0.0, rng.uniform(-math.pi, math.pi)))
     max_bend = rng.choice((0.0, 15.0, 30.0, 45.0, 60.0)) if n_spans > 1 else 0.0
     turns = [0.0] + [math.radians(rng.uniform(-max_bend, max_bend)) for _ in lengths[1:]]
     height = rng.uniform(25, 60)
     foot = rng.choice((3.0, 4.0, 5.0))
-    wires, conductor_lines = _wires(rng)
+    wires, conductor_lines = _wires(rng, ranges.wires)
     n_wires = len(wires)
     keep = rng.uniform(5, 15)
     spacing = rng.uniform(8, 25)
     while True:
         count = n_wires * sum(_diverters(L, foot, keep, spacing) for L in lengths)
-        if count <= MAX_TARGETS:
+        if count <= ranges.max_targets:
             break
         if spacing < 25:
             spacing = min(25.0, spacing * 1.15)
@@ -143,7 +177,7 @@ def mission_yaml(seed: int, index: int) -> Generated:
     ]
     conductors = ("  conductors:\n" + "\n".join(conductor_lines) + "\n") if conductor_lines else ""
     # Stations on both sides of the line, at random places along it, on their own ground.
-    n_st = rng.choice((2, 2, 3, 4))
+    n_st = rng.choice(ranges.stations)
     total = sum(lengths)
     stations: list[tuple[str, tuple[float, float], float, float]] = []
     for k in range(n_st):
@@ -159,11 +193,6 @@ def mission_yaml(seed: int, index: int) -> Generated:
         half = rng.choice((5.0, 6.0, 8.0))
         ground = round(_ground(pts, bases, cx, cy), 1)
         stations.append((f"rs{k + 1}", (cx, cy), half, ground))
-    station_lines = [
-        f"  - {{name: {nm}, min: [{_fmt(cx - h)}, {_fmt(cy - h)}, {g:g}], "
-        f"max: [{_fmt(cx + h)}, {_fmt(cy + h)}, {g + 2:g}]}}"
-        for nm, (cx, cy), h, g in stations
-    ]
     separation = rng.choice((3.0, 4.0, 5.0))
     n_dr = rng.choice((2, 3, 4, 5, 6, 8))
     n_res = rng.choice((0, 0, 1)) if n_dr > 2 else 0
@@ -171,23 +200,7 @@ def mission_yaml(seed: int, index: int) -> Generated:
     vz = round(rng.uniform(1.0, min(3.0, vh)), 1)
     acc = round(rng.uniform(1.0, 3.0), 1)
     cap = rng.randint(2, 6)
-    per_station: dict[str, int] = {}
-    drone_lines = []
-    for k in range(n_dr):
-        nm, (cx, cy), h, g = stations[k % len(stations)]
-        j = per_station.get(nm, 0)
-        per_station[nm] = j + 1
-        # Pads on a grid of the station, `separation` + 1 m apart, from its first corner.
-        step = separation + 1.0
-        per_row = max(1, int((2 * h - 2.0) // step) + 1)
-        px = cx - h + 1.0 + (j % per_row) * step
-        py = cy - h + 1.0 + (j // per_row) * step
-        role = ", role: reserve" if k >= n_dr - n_res else ""
-        drone_lines.append(
-            f"  - {{name: d{k + 1}, start: {nm}, capacity: {cap}, "
-            f"max_velocity: [{vh:g}, {vh:g}, {vz:g}], max_acceleration: {acc:g}, "
-            f"pad: [{_fmt(px)}, {_fmt(py)}, {g + 1:g}]{role}}}"
-        )
+    caps = [extra.randint(2, 6) for _ in range(n_dr)] if ranges.mixed_capacity else [cap] * n_dr
     install = rng.choice((3, 5, 8))
     refill = rng.choice((5, 10, 20))
     # Horizon: a crude estimate of the work per active drone, scaled from tight to generous.
@@ -195,13 +208,22 @@ def mission_yaml(seed: int, index: int) -> Generated:
     mean_off = sum(
         min(math.dist(c, p) for p in pts) + total / (4 * n_st) for _, c, _, _ in stations
     ) / len(stations)
-    sorties = math.ceil(count / cap)
+    sorties = math.ceil(count / (cap if not ranges.mixed_capacity else sum(caps) / n_dr))
     work = (
         sorties * (2 * mean_off / vh + 2 * height / vz + refill)
         + count * (install + spacing / vh + 2)
     ) / active
     factor = rng.choice((1.0, 1.3, 1.7, 2.5))
-    horizon = int(max(150.0, min(1200.0, factor * work)) // 10 * 10)
+    ready = [0] * n_dr
+    if ranges.ready:
+        ready = [
+            int(extra.uniform(0.05, 0.5) * work // 5 * 5) if extra.random() < 0.5 else 0
+            for _ in range(n_dr)
+        ]
+    wait = sum(ready[:active]) / active
+    horizon = int(max(150.0, min(ranges.max_horizon, factor * work + wait)) // 10 * 10)
+    ready = [min(r, horizon // 2) for r in ready]
+    drone_lines, station_lines = _fleet(stations, separation, caps, ready, n_res, (vh, vz, acc))
     objective = rng.choice(("distance", "distance", "makespan"))
     firmware = rng.choice(("ardupilot", "px4"))
     altitude = rng.choice(("relative", "amsl"))
@@ -248,10 +270,10 @@ drones:
 timing: {{horizon: {horizon} s, install: {install} s, refill: {refill} s, period: 1 s}}
 safety: {{separation: {separation:g} m, epsilon: 0.1 m}}
 objective: {{kind: {objective}, energy_weight: 0.01}}
-solver: {{assignment: {{time_limit: 30 s}}}}
+solver: {{assignment: {{time_limit: {ranges.time_limit:g} s}}}}
 export: {{firmware: {firmware}, altitude_mode: {altitude}, cruise_speed: {min(vh, 3.0):g} m/s}}
 """
-    if events:
+    if events and ranges.events:
         text += "events:\n" + "\n".join(events) + "\n"
     bends = [abs(math.degrees(t)) for t in turns[1:]]
     params: dict[str, object] = {
@@ -267,15 +289,58 @@ export: {{firmware: {firmware}, altitude_mode: {altitude}, cruise_speed: {min(vh
         "stations": n_st,
         "drones": n_dr,
         "reserve": n_res,
-        "capacity": cap,
+        "capacity": cap if not ranges.mixed_capacity else ",".join(map(str, caps)),
         "horizon_s": horizon,
         "horizon_factor": factor,
         "objective": objective,
         "firmware": firmware,
         "altitude": altitude,
-        "event": bool(events),
+        "event": bool(events) and ranges.events,
     }
+    if ranges.ready:
+        params["ready_s"] = ",".join(str(r) for r in ready) if any(ready) else ""
     return Generated(name, text, params)
+
+
+def _fleet(
+    stations: list[tuple[str, tuple[float, float], float, float]],
+    separation: float,
+    caps: list[int],
+    ready: list[int],
+    n_res: int,
+    limits: tuple[float, float, float],
+) -> tuple[list[str], list[str]]:
+    """The drone lines (the last `n_res` reserves, drone k at station k mod n, its pad on a
+    grid of the station `separation` + 1 m apart from its first corner) and the station
+    lines (each box widened, when needed, to hold its pads)."""
+    vh, vz, acc = limits
+    step = separation + 1.0
+    per_station: dict[str, int] = {}
+    drone_lines = []
+    for k, (c, r) in enumerate(zip(caps, ready, strict=True)):
+        nm, (cx, cy), h, g = stations[k % len(stations)]
+        j = per_station.get(nm, 0)
+        per_station[nm] = j + 1
+        per_row = max(1, int((2 * h - 2.0) // step) + 1)
+        px = cx - h + 1.0 + (j % per_row) * step
+        py = cy - h + 1.0 + (j // per_row) * step
+        role = ", role: reserve" if k >= len(caps) - n_res else ""
+        late = f", available_from: {r} s" if r else ""
+        drone_lines.append(
+            f"  - {{name: d{k + 1}, start: {nm}, capacity: {c}, "
+            f"max_velocity: [{vh:g}, {vh:g}, {vz:g}], max_acceleration: {acc:g}, "
+            f"pad: [{_fmt(px)}, {_fmt(py)}, {g + 1:g}]{role}{late}}}"
+        )
+    station_lines = []
+    for nm, (cx, cy), h, g in stations:
+        per_row = max(1, int((2 * h - 2.0) // step) + 1)
+        rows = math.ceil(per_station.get(nm, 0) / per_row)
+        top = h if rows <= 1 else max(h, (rows - 1) * step + 2.0 - h)
+        station_lines.append(
+            f"  - {{name: {nm}, min: [{_fmt(cx - h)}, {_fmt(cy - h)}, {g:g}], "
+            f"max: [{_fmt(cx + h)}, {_fmt(cy + top)}, {g + 2:g}]}}"
+        )
+    return drone_lines, station_lines
 
 
 def build_one(path: str, out: str) -> dict[str, object]:
