@@ -1,8 +1,8 @@
 """The missions of the assignment benchmark: generated lines and the three fixtures.
 
 Input: nothing (`cases()`) or a case's name (`case(name)`). Output: `Case`s, each a
-mission's name and text; `describe(mission)` gives the parameters the benchmark reports,
-read from the checked mission.
+mission's name and text; `load(case)` its checked Mission; `describe(mission)` the
+parameters the benchmark reports, read from the checked mission.
 
 The generated missions are members 0 … N − 1 of seed `SEED` of the geometry sweep's
 generator (`bench.sweep.mission_yaml`) drawn from wider ranges (`RANGES`): 1–6 spans along a
@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from bench.sweep import Ranges, mission_yaml
+from missionc.check.mission_file import load_mission, load_mission_text
 from missionc.ir.mission import DroneRole, Mission
 
 SEED = 16
@@ -89,6 +90,13 @@ def case(name: str) -> Case:
         if 0 <= index < N:
             return generated(index)
     raise KeyError(f"no assignment benchmark case `{name}`")
+
+
+def load(c: Case) -> Mission:
+    """The checked mission of a case (a fixture from its file, with the files it names)."""
+    if c.source == "generated":
+        return load_mission_text(c.text, f"{c.name}.yaml")
+    return load_mission(FIXTURES / c.source)
 
 
 def _bend(mission: Mission) -> float:

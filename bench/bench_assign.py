@@ -1,136 +1,315 @@
-"""Assignment benchmark: straight lines of 1, 2, 4 and 10 spans (28 … 280 targets).
+"""Assignment benchmark: our stage against PyVRP alone, on the same legs and wall time.
 
-For each line: time to proven optimality (or the gap at the time limit) of the total-
-distance assignment, and the ratio of our distance to the best PyVRP (multi-trip with
-reload depots) solution found in the same time on the same integer-centimetre distances.
-Writes bench/results/assign.json and assign.md.
+Input: the cases of `bench.assign_cases` (`python -m bench.bench_assign [--only NAME ...]
+[--first I] [--n N] [--timeout S]`; a subset replaces its rows in the last results and keeps
+the others). Output: bench/results/assign.json and assign.md: per mission its parameters,
+our objective (m for distance, s for makespan), proven bound, gap, status, method and wall
+time of `missionc.assign.solve.solve(mission)` under the mission's own solver settings; the
+objective of PyVRP alone on the same legs (`missionc.assign.incumbent.pyvrp_alone`) given
+our wall time (at least 1 s), and the ratio ours / PyVRP; then a summary (worst and median
+ratio, how often we are worse or have no plan where PyVRP has one, gaps and times).
+
+Each mission runs in its own process (`--one NAME`, printing its row as JSON) under a time
+limit (`--timeout`, default three times the mission's assignment time limit plus 60 s), so
+that a hang or a crash costs one row, not the table.
 """
 
 from __future__ import annotations
 
+import argparse
+import importlib
 import json
+import math
+import os
+import statistics
+import subprocess
+import sys
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from bench.straight_line import straight_line_yaml
-from missionc.assign.solve import solve
-from missionc.assign.trips import geometry
-from missionc.check.mission_file import load_mission_text
+from bench.assign_cases import Case, case, cases, describe, load
 from missionc.ir.mission import Mission
 
-RESULTS = Path(__file__).resolve().parent / "results"
-SPANS = (1, 2, 4, 10)
-TIME_LIMIT = 60.0
+ROOT = Path(__file__).resolve().parent.parent
+RESULTS = ROOT / "bench" / "results"
+PEER_MIN_SECONDS = 1.0
+SMALL = 100
+"""Targets at most, of the instances whose gap and time the summary quotes apart."""
+WORSE = 1e-6
+"""Relative excess over PyVRP's objective counted as worse (float noise below)."""
+Row = dict[str, object]
+Peer = Callable[[Mission, float], "float | None"]
 
 
-def line_yaml(spans: int, *, drones_per_station: int = 2, horizon_h: float = 4.0) -> str:
-    """A straight line of `spans` spans (bench/straight_line.py), a station every two spans,
-    objective total distance."""
-    n_st = max(1, (spans + 1) // 2)
-    xs = [min(300 * (2 * k + 1), 300 * spans - 150) for k in range(n_st)]
-    return straight_line_yaml(
-        f"line_{spans}span_bench",
-        spans,
-        xs,
-        drones_per_station=drones_per_station,
-        horizon=f"{horizon_h} h",
-        objective="{kind: distance}",
+def _peer() -> Peer | None:
+    """PyVRP alone on the stage's legs, when the installed stage provides it."""
+    try:
+        module = importlib.import_module("missionc.assign.incumbent")
+    except ImportError:
+        return None
+    fn = getattr(module, "pyvrp_alone", None)
+    return fn if callable(fn) else None
+
+
+def _num(x: float, digits: int = 3) -> float | None:
+    return round(x, digits) if math.isfinite(x) else None
+
+
+def run_one(c: Case) -> Row:
+    """Solve one case, then give PyVRP alone the same wall time; the row as JSON-able data."""
+    from missionc.assign.solve import solve
+    from missionc.diagnostics import MissionError
+
+    mission = load(c)
+    row: Row = {"name": c.name, "source": c.source, **describe(mission)}
+    row["load1"] = round(os.getloadavg()[0], 2)
+    start = time.perf_counter()
+    try:
+        plan, out = solve(mission)
+    except MissionError as exc:
+        row["ours_s"] = round(time.perf_counter() - start, 2)
+        row["ours"] = None
+        row["codes"] = [d.code for d in exc.diagnostics]
+        row["message"] = "; ".join(d.message for d in exc.diagnostics)[:400]
+    else:
+        row["ours_s"] = round(time.perf_counter() - start, 2)
+        row["ours"] = _num(plan.objective)
+        row["bound"] = _num(plan.bound)
+        row["gap"] = round(plan.gap, 6)
+        row["status"] = plan.status.value
+        row["method"] = out.method
+        row["columns"] = out.n_columns
+        row["sorties"] = sum(len(p.sorties) for p in plan.drones)
+        row["distance_m"] = round(plan.total_distance, 3)
+        row["makespan_s"] = round(plan.makespan, 3)
+    peer = _peer()
+    budget = max(PEER_MIN_SECONDS, float(str(row["ours_s"])))
+    row["pyvrp_budget_s"] = round(budget, 2)
+    if peer is None:
+        row["pyvrp"] = None
+        row["pyvrp_run"] = False
+        return row
+    start = time.perf_counter()
+    theirs = peer(mission, budget)
+    row["pyvrp_s"] = round(time.perf_counter() - start, 2)
+    row["pyvrp_run"] = True
+    row["pyvrp"] = None if theirs is None else round(theirs, 3)
+    ours = row["ours"]
+    if theirs is not None and isinstance(ours, float):
+        row["ratio"] = round(ours / theirs, 5) if theirs > 0 else None
+    return row
+
+
+def _timeout(c: Case, given: float | None) -> float:
+    if given is not None:
+        return given
+    return 3 * load(c).solver.assign_time_limit + 60.0
+
+
+def run_in_process(c: Case, timeout: float) -> Row:
+    """`run_one` in a subprocess with `timeout` seconds; a crash or a timeout as a row."""
+    cmd = [sys.executable, "-m", "bench.bench_assign", "--one", c.name]
+    start = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    except subprocess.TimeoutExpired:
+        row: Row = {"name": c.name, "failure": f"timeout after {timeout:g} s"}
+    else:
+        lines = proc.stdout.strip().splitlines()
+        if proc.returncode == 0 and lines:
+            row = json.loads(lines[-1])
+        else:
+            row = {"name": c.name, "failure": "crash: " + proc.stderr.strip()[-600:]}
+    row["wall_s"] = round(time.perf_counter() - start, 2)
+    if "failure" in row:
+        row.update({"source": c.source, **describe(load(c))})
+    print(_line(row), flush=True)
+    return row
+
+
+def _line(r: Row) -> str:
+    if "failure" in r:
+        return f"{r['name']}: {r['failure']}"
+    ours = r.get("ours") if r.get("ours") is not None else ",".join(map(str, r.get("codes", [])))
+    return (
+        f"{r['name']}: ours {ours} ({r.get('status', '–')}, gap {r.get('gap', '–')}, "
+        f"{r['ours_s']} s), PyVRP {r.get('pyvrp')}, ratio {r.get('ratio', '–')}"
     )
 
 
-def line_mission(spans: int) -> Mission:
-    return load_mission_text(line_yaml(spans), f"<bench line {spans}>")
+def _commit() -> str:
+    proc = subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT
+    )
+    dirty = subprocess.run(
+        ["git", "status", "--porcelain", "--untracked-files=no", "missionc"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    return proc.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
-def pyvrp_distance(mission: Mission, seconds: float) -> tuple[float | None, bool]:
-    """Best total distance (m) PyVRP finds in `seconds` on the same centre-to-centre
-    distances (integer centimetres), drones as vehicles with reloads at every station."""
-    from pyvrp import Model
-    from pyvrp.stop import MaxRuntime
+def _f(r: Row, key: str) -> float | None:
+    v = r.get(key)
+    return float(v) if isinstance(v, int | float) else None
 
-    geo = geometry(mission)
-    model = Model()
-    d_loc = [model.add_location(x=0, y=0, name=s.name) for s in mission.stations]
-    c_loc = [model.add_location(x=0, y=0, name=t.name) for t in mission.targets]
-    depots = [
-        model.add_depot(loc, name=s.name) for loc, s in zip(d_loc, mission.stations, strict=True)
+
+def _stat(values: list[float], pick: str) -> float | None:
+    if not values:
+        return None
+    return max(values) if pick == "worst" else statistics.median(values)
+
+
+def summary(rows: Sequence[Row]) -> Row:
+    """The figures of the summary block (see the module docstring)."""
+    ratios = [x for r in rows if (x := _f(r, "ratio")) is not None]
+    planned = [r for r in rows if _f(r, "ours") is not None]
+    small = [r for r in planned if int(str(r["targets"])) <= SMALL]
+    gaps = [float(str(r["gap"])) for r in planned]
+    small_gaps = [float(str(r["gap"])) for r in small]
+    small_times = [
+        float(str(r["ours_s"])) for r in rows if "ours_s" in r and int(str(r["targets"])) <= SMALL
     ]
-    for loc, t in zip(c_loc, mission.targets, strict=True):
-        model.add_client(loc, delivery=[1], name=t.name)
-    index = {s.name: k for k, s in enumerate(mission.stations)}
-    for s_name in sorted({d.start for d in mission.drones}):
-        group = [d for d in mission.drones if d.start == s_name]
-        model.add_vehicle_type(
-            num_available=len(group),
-            capacity=[group[0].capacity],
-            start_depot=depots[index[s_name]],
-            end_depot=depots[index[group[0].home]],
-            reload_depots=depots,
-        )
-
-    def cm(x: float) -> int:
-        return round(100 * x)
-
-    for a, da in enumerate(d_loc):
-        for b, db in enumerate(d_loc):
-            model.add_edge(da, db, cm(geo.sn[a, b]) if a != b else 0)
-        for j, c in enumerate(c_loc):
-            model.add_edge(da, c, cm(geo.st[a, j]))
-            model.add_edge(c, da, cm(geo.tn[j, a]))
-    for i, ci in enumerate(c_loc):
-        for j, cj in enumerate(c_loc):
-            if i != j:
-                model.add_edge(ci, cj, cm(geo.tt[i, j]))
-    res = model.solve(stop=MaxRuntime(seconds), seed=0, display=False)
-    best = res.best
-    if not best.is_feasible():
-        return None, False
-    return best.distance() / 100.0, True
+    ten = next((r for r in rows if r["name"] == "line_10span"), None)
+    return {
+        "instances": len(rows),
+        "ours_planned": len(planned),
+        "pyvrp_run": sum(1 for r in rows if r.get("pyvrp_run")),
+        "pyvrp_planned": sum(1 for r in rows if r.get("pyvrp") is not None),
+        "failures": sum(1 for r in rows if "failure" in r),
+        "ratio_worst": _stat(ratios, "worst"),
+        "ratio_median": _stat(ratios, "median"),
+        "ours_worse": sum(1 for x in ratios if x > 1 + WORSE),
+        "pyvrp_plan_ours_none": sum(
+            1 for r in rows if r.get("pyvrp") is not None and r.get("ours") is None
+        ),
+        "gap_median": _stat(gaps, "median"),
+        "gap_worst": _stat(gaps, "worst"),
+        "gap_median_small": _stat(small_gaps, "median"),
+        "gap_worst_small": _stat(small_gaps, "worst"),
+        "time_median_small_s": _stat(small_times, "median"),
+        "time_worst_small_s": _stat(small_times, "worst"),
+        "line_10span_gap": None if ten is None else ten.get("gap"),
+        "line_10span_s": None if ten is None else ten.get("ours_s"),
+    }
 
 
-def main() -> None:
-    rows = []
-    for spans in SPANS:
-        mission = line_mission(spans)
-        t0 = time.perf_counter()
-        plan, out = solve(mission, time_limit=TIME_LIMIT, gap=1e-6)
-        ours_s = time.perf_counter() - t0
-        theirs, feasible = pyvrp_distance(mission, max(1.0, ours_s))
-        rows.append(
-            {
-                "spans": spans,
-                "targets": len(mission.targets),
-                "drones": len(mission.drones),
-                "stations": len(mission.stations),
-                "seconds": round(ours_s, 2),
-                "status": plan.status.value,
-                "objective_m": round(plan.objective, 3),
-                "bound_m": round(plan.bound, 3),
-                "gap": round(plan.gap, 6),
-                "method": out.method,
-                "columns": out.n_columns,
-                "pyvrp_m": None if theirs is None else round(theirs, 3),
-                "pyvrp_feasible": feasible,
-                "ratio_to_pyvrp": None if theirs is None else round(plan.objective / theirs, 5),
-            }
-        )
-        print(rows[-1], flush=True)
-    RESULTS.mkdir(exist_ok=True)
-    (RESULTS / "assign.json").write_text(json.dumps(rows, indent=2, sort_keys=True) + "\n")
-    head = "| targets | drones | stations | s | status | distance m | bound m | gap | PyVRP m |"
-    lines = [head + " ratio |", "|---|---|---|---|---|---|---|---|---|---|"]
+def _pct(x: object) -> str:
+    return f"{100 * float(str(x)):.2f} %" if isinstance(x, int | float) else "–"
+
+
+def _v(x: object, fmt: str = "") -> str:
+    if x is None or x == "":
+        return "–"
+    return format(x, fmt) if isinstance(x, int | float) and fmt else str(x)
+
+
+def render(rows: Sequence[Row], commits: Sequence[str]) -> str:
+    """assign.md: the summary, then one line per instance."""
+    s = summary(rows)
+    unit = {"distance": "m", "makespan": "s"}
+    lines = [
+        "# Assignment: missionc against PyVRP alone",
+        "",
+        "`python -m bench.bench_assign` (see its docstring): "
+        f"{sum(1 for r in rows if r.get('source') == 'generated')} generated missions "
+        f"(`bench/assign_cases.py`) and {sum(1 for r in rows if r.get('source') != 'generated')}"
+        " of the fixtures. Ours: `solve(mission)` with the mission's own solver settings; "
+        "PyVRP alone (`missionc.assign.incumbent.pyvrp_alone`) on the same legs with our wall "
+        f"time (at least {PEER_MIN_SECONDS:g} s). Objectives in m (distance) or s (makespan); "
+        "gap = (ours − bound) / ours; times are wall seconds on a shared machine (`load` is "
+        "its 1-minute load average when the instance started).",
+        f"Code: {', '.join(commits)}.",
+        "",
+        "## Summary",
+        "",
+        f"- instances: {s['instances']}; we have a plan on {s['ours_planned']}, PyVRP on "
+        f"{s['pyvrp_planned']} of the {s['pyvrp_run']} it ran on"
+        + (f"; {s['failures']} crashed or timed out" if s["failures"] else ""),
+        f"- ratio ours / PyVRP: worst {_v(s['ratio_worst'], '.4f')}, median "
+        f"{_v(s['ratio_median'], '.4f')}; ours worse on {s['ours_worse']}",
+        f"- PyVRP has a plan and we have none: {s['pyvrp_plan_ours_none']}",
+        f"- proven gap: median {_pct(s['gap_median'])}, worst {_pct(s['gap_worst'])} (all "
+        f"with a plan); ≤ {SMALL} targets: median {_pct(s['gap_median_small'])}, worst "
+        f"{_pct(s['gap_worst_small'])}",
+        f"- our time, ≤ {SMALL} targets: median {_v(s['time_median_small_s'], '.1f')} s, "
+        f"worst {_v(s['time_worst_small_s'], '.1f')} s",
+        f"- line_10span: gap {_pct(s['line_10span_gap'])}, time {_v(s['line_10span_s'], '.1f')} s",
+        "",
+        "## Instances",
+        "",
+        "| mission | spans | bend ° | wires | stations | drones | capacities | reserves "
+        "| ready s | horizon s | objective | targets | ours | bound | gap | status | method "
+        "| our s | PyVRP | PyVRP s | ours/PyVRP | load |",
+        "|" + "---|" * 22,
+    ]
     for r in rows:
-        lines.append(
-            f"| {r['targets']} | {r['drones']} | {r['stations']} | {r['seconds']} | "
-            f"{r['status']} | {r['objective_m']} | {r['bound_m']} | {r['gap']} | "
-            f"{r['pyvrp_m']} | {r['ratio_to_pyvrp']} |"
+        ours = (
+            f"{r['ours']} {unit.get(str(r['objective']), '')}"
+            if r.get("ours") is not None
+            else (r.get("failure") or ",".join(map(str, r.get("codes", []))) or "–")
         )
-    (RESULTS / "assign.md").write_text(
-        "# Assignment: total distance on straight lines\n\n"
-        f"Time limit {TIME_LIMIT:g} s; PyVRP gets the same wall time as our solve.\n\n"
-        + "\n".join(lines)
-        + "\n"
-    )
+        peer = "not run" if not r.get("pyvrp_run") else _v(r.get("pyvrp"))
+        if r.get("pyvrp_run") and r.get("pyvrp") is None:
+            peer = "no plan"
+        lines.append(
+            f"| {r['name']} | {r['spans']} | {r['bend_deg']} | {r['wires']} | {r['stations']} "
+            f"| {r['drones']} | {r['capacities']} | {r['reserves']} | {_v(r['ready_s'])} "
+            f"| {r['horizon_s']:g} | {r['objective']} | {r['targets']} | {ours} "
+            f"| {_v(r.get('bound'))} | {_pct(r.get('gap'))} | {_v(r.get('status'))} "
+            f"| {_v(r.get('method'))} | {_v(r.get('ours_s'))} | {peer} "
+            f"| {_v(r.get('pyvrp_s'))} | {_v(r.get('ratio'), '.4f')} | {_v(r.get('load1'))} |"
+        )
+    notes = [r for r in rows if r.get("message") or r.get("failure")]
+    if notes:
+        lines += ["", "## Without a plan", ""]
+        lines += [f"- {r['name']}: {r.get('failure') or r.get('message')}" for r in notes]
+    return "\n".join(lines) + "\n"
+
+
+def write_results(new: Sequence[Row]) -> list[Row]:
+    """Merge `new` rows into the last results (by name, in case order) and write both files."""
+    order = {c.name: k for k, c in enumerate(cases())}
+    path = RESULTS / "assign.json"
+    old: list[Row] = []
+    if path.exists():
+        data = json.loads(path.read_text(encoding="utf-8"))
+        old = data.get("instances", []) if isinstance(data, dict) else []
+    fresh = {str(r["name"]) for r in new}
+    rows = [r for r in old if r.get("name") in order and r["name"] not in fresh]
+    rows = sorted([*rows, *new], key=lambda r: order[str(r["name"])])
+    commits = sorted({str(r.get("commit", "?")) for r in rows})
+    RESULTS.mkdir(exist_ok=True)
+    data = {"summary": summary(rows), "commits": commits, "instances": rows}
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    (RESULTS / "assign.md").write_text(render(rows, commits), encoding="utf-8")
+    return rows
+
+
+def main(argv: list[str] | None = None) -> None:
+    """`make bench` entry (every case) and the command line."""
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
+    p.add_argument("--only", nargs="+", default=None, metavar="NAME", help="these cases")
+    p.add_argument("--first", type=int, default=0, help="index of the first case")
+    p.add_argument("--n", type=int, default=None, help="this many cases")
+    p.add_argument("--timeout", type=float, default=None, help="seconds per case")
+    p.add_argument("--one", metavar="NAME", help=argparse.SUPPRESS)
+    args = p.parse_args([] if argv is None and __name__ != "__main__" else argv)
+    if args.one:
+        print(json.dumps(run_one(case(args.one))))
+        return
+    chosen = [case(n) for n in args.only] if args.only else cases()
+    if not args.only:
+        chosen = chosen[args.first :][: args.n]
+    commit = _commit()
+    rows = []
+    for c in chosen:
+        row = run_in_process(c, _timeout(c, args.timeout))
+        row["commit"] = commit
+        rows.append(row)
+    write_results(rows)
 
 
 if __name__ == "__main__":
