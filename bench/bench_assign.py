@@ -56,8 +56,9 @@ def _num(x: float, digits: int = 3) -> float | None:
     return round(x, digits) if math.isfinite(x) else None
 
 
-def run_one(c: Case) -> Row:
-    """Solve one case, then give PyVRP alone the same wall time; the row as JSON-able data."""
+def run_one(c: Case, report: Callable[[Row], None] | None = None) -> Row:
+    """Solve one case, then give PyVRP alone the same wall time; the row as JSON-able data
+    (also given to `report` before PyVRP runs, so that a time-out there keeps our side)."""
     from missionc.assign.solve import solve
     from missionc.diagnostics import MissionError
 
@@ -83,6 +84,8 @@ def run_one(c: Case) -> Row:
         row["sorties"] = sum(len(p.sorties) for p in plan.drones)
         row["distance_m"] = round(plan.total_distance, 3)
         row["makespan_s"] = round(plan.makespan, 3)
+    if report is not None:
+        report(row)
     peer = _peer()
     budget = max(PEER_MIN_SECONDS, float(str(row["ours_s"])))
     row["pyvrp_budget_s"] = round(budget, 2)
@@ -113,8 +116,11 @@ def run_in_process(c: Case, timeout: float) -> Row:
     start = time.perf_counter()
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=ROOT)
-    except subprocess.TimeoutExpired:
-        row: Row = {"name": c.name, "failure": f"timeout after {timeout:g} s"}
+    except subprocess.TimeoutExpired as exc:
+        out = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
+        lines = out.strip().splitlines()
+        row: Row = json.loads(lines[-1]) if lines else {"name": c.name}
+        row["failure"] = f"timeout after {timeout:g} s" + (" (in PyVRP)" if lines else "")
     else:
         lines = proc.stdout.strip().splitlines()
         if proc.returncode == 0 and lines:
@@ -129,7 +135,7 @@ def run_in_process(c: Case, timeout: float) -> Row:
 
 
 def _line(r: Row) -> str:
-    if "failure" in r:
+    if "failure" in r and "ours_s" not in r:
         return f"{r['name']}: {r['failure']}"
     ours = r.get("ours") if r.get("ours") is not None else ",".join(map(str, r.get("codes", [])))
     return (
@@ -249,11 +255,13 @@ def render(rows: Sequence[Row], commits: Sequence[str]) -> str:
         ours = (
             f"{r['ours']} {unit.get(str(r['objective']), '')}"
             if r.get("ours") is not None
-            else (r.get("failure") or ",".join(map(str, r.get("codes", []))) or "–")
+            else (",".join(map(str, r.get("codes", []))) or r.get("failure") or "–")
         )
         peer = "not run" if not r.get("pyvrp_run") else _v(r.get("pyvrp"))
         if r.get("pyvrp_run") and r.get("pyvrp") is None:
             peer = "no plan"
+        if "ours_s" in r and r.get("failure"):
+            peer = str(r["failure"])
         lines.append(
             f"| {r['name']} | {r['spans']} | {r['bend_deg']} | {r['wires']} | {r['stations']} "
             f"| {r['drones']} | {r['capacities']} | {r['reserves']} | {_v(r['ready_s'])} "
@@ -298,7 +306,7 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--one", metavar="NAME", help=argparse.SUPPRESS)
     args = p.parse_args([] if argv is None and __name__ != "__main__" else argv)
     if args.one:
-        print(json.dumps(run_one(case(args.one))))
+        print(json.dumps(run_one(case(args.one), lambda r: print(json.dumps(r), flush=True))))
         return
     chosen = [case(n) for n in args.only] if args.only else cases()
     if not args.only:
