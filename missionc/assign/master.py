@@ -40,7 +40,7 @@ MAX_FIXED_COLUMNS = 6_000
 MAX_CUT_ROUNDS = 60
 MAX_CUTS_PER_ROUND = 20
 SEED = 0
-MIP_NODES = 20_000
+MIP_NODES = 1_000
 """Branch-and-bound nodes of one MIP solve: the deterministic work limit (the wall-clock
 limit is only a safety net)."""
 QUICK_NODES = 500
@@ -308,7 +308,7 @@ def _warm_start(
     """Start values of the integer variables from `layout.seed` (the heuristic's plan),
     when every one of its pairs is a column: x, the drones' w and the makespan M."""
     seed = set(layout.seed)
-    if not seed or not seed <= set(pairs):
+    if not layout.warm_start or not seed or not seed <= set(pairs):
         return
     for k, pr in enumerate(pairs):
         m.x[k].set_value(1 if pr in seed else 0)
@@ -375,7 +375,7 @@ def solve_mip(
                 solver_options={"random_seed": SEED, "mip_abs_gap": 1e-6, "mip_max_nodes": nodes},
                 raise_exception_on_nonoptimal_result=False,
                 load_solutions=False,
-                warmstart_discrete_vars=bool(layout.seed),
+                warmstart_discrete_vars=bool(layout.seed) and layout.warm_start,
             )
         tc = res.termination_condition
         if tc in (

@@ -50,8 +50,8 @@ from missionc.ir.plan import Plan, SolveStatus
 JOINT_LIMIT = 20_000
 """Largest (trips × drones) solved by the per-drone model directly; above, two stages."""
 JOINT_FALLBACK_LIMIT = 100_000
-"""Largest (trips × drones) for which the per-drone model also runs, in the time left,
-when the two stages did not prove optimality."""
+"""Largest (trips × drones) for which the per-drone model also runs when neither the
+heuristic nor the two stages found a plan."""
 
 _STATUS = {
     "optimal": SolveStatus.OPTIMAL,
@@ -173,6 +173,7 @@ def _joint(
     master's own when the pool holds every trip."""
     makespan = mission.objective.kind is ObjectiveKind.MAKESPAN
     lay = layout(mission, geo, pool, reserves=reserves, seed=seed)
+    lay = dataclasses.replace(lay, warm_start=False)
     res = solve_master(lay, _left(deadline), gap)
     bound = _lp_bound(lay, res, geo, fleet(mission, reserves))
     pooled = _finite(res.bound) if res.certified else 0.0
@@ -196,13 +197,13 @@ def _joint(
     chosen = res.chosen
     capped = dataclasses.replace(geo, horizon=round(res.objective))
     lay_d = layout(mission, capped, pool, reserves=reserves, makespan=False, seed=_pairs(chosen))
-    res_d = solve_master(lay_d, _left(deadline), gap)
+    res_d = solve_master(dataclasses.replace(lay_d, warm_start=False), _left(deadline), gap)
     if _ok(res_d):
         chosen = res_d.chosen
     limited = res.limited or res_d.limited
     return Outcome(
         chosen,
-        res.objective * period,
+        _objective(mission, geo, pool, chosen),
         _floor(bound) * period,
         res.status,
         "joint",
@@ -361,11 +362,11 @@ def _plan_of_fleet(
         out = _joint(mission, geo, pool, reserves, deadline, gap, seed)
     else:
         out = _two_stage(mission, geo, pool, reserves, deadline, gap, seed)
-        proven = out.objective - out.candidate_bound <= gap * abs(out.objective)
-        if not proven and len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT:
+        joint_ok = len(pool) * len(mission.drones) <= JOINT_FALLBACK_LIMIT
+        if not out.found and inc is None and joint_ok:
             out = _better(out, _joint(mission, geo, pool, reserves, deadline, gap, seed), gap)
     if inc is not None:
-        out = _better(inc, out, gap)
+        out = _better(out, inc, gap)  # equal plans: the master's
     if mission.objective.kind is ObjectiveKind.MAKESPAN:
         span = makespan_bound(mission, geo, pool, reserves, deadline) * mission.timing.period
         out = dataclasses.replace(out, bound=max(out.bound, span))
