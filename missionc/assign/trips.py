@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from missionc.assign.legs import DETOUR_MARGIN, LegTable, Obstacles, leg_table, periods
+from missionc.assign.legs import LegTable, leg_table, mission_obstacles, periods
 from missionc.ir.mission import Mission, ObjectiveKind
 from missionc.vehicle.takeoff_landing import climb_periods, climb_top, flare_periods, flare_top
 
@@ -45,11 +45,14 @@ class Geometry:
     the leg from the centre and from the drone's pad. A leg leaving a station leaves room for
     the vertical take-off climb and a leg reaching a node for the landing flare, as the
     trajectory stage flies them (`missionc.vehicle.takeoff_landing.climb_periods`,
-    `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`)
-    from the column's top to the flare's start, and one period more.
+    `flare_periods`): it takes at least those periods plus the fastest flight (`fastest_time`;
+    over the top, of the leg's summed per-axis travel) from the column's top to the flare's
+    start, and one period more.
     `pad_st` (D, n) and `pad_sn` (D, K) are the lengths of first take-offs from the pads.
     `ready` (D,) is each drone's earliest first take-off in periods (its `available_from`
-    rounded up)."""
+    rounded up). `checked` (n, n) marks the target-to-target legs tested against the
+    obstacles (ranks closer than the trip window: each costs a detour search, about 6 ms
+    where it crosses a box); the others keep their straight length and must not be flown."""
 
     node_names: tuple[str, ...]
     n_stations: int
@@ -73,6 +76,7 @@ class Geometry:
     capacity: IntArray
     tables: tuple[LegTable, ...]
     ready: IntArray
+    checked: NDArray[np.bool_]
 
 
 def _rank(mission: Mission, centres: FloatArray) -> IntArray:
@@ -107,7 +111,9 @@ def _column_times(
 ) -> IntArray:
     """Leg times of `tab` in periods: the estimate, but with a take-off climb (height, periods;
     height 0 for none) and a landing flare, at least their periods plus the fastest flight
-    between the column's top and the flare's start, and one period more."""
+    between the column's top and the flare's start (`LegTable.times` with `fastest`: on a
+    leg over the top, of its summed per-axis travel, as the NLP flies it with its corners
+    blended), and one period more."""
     est = tab.times(v, a, period)
     if not (climb[0] or flare[0]):
         return est
@@ -118,9 +124,7 @@ def _column_times(
 
 def geometry(mission: Mission) -> Geometry:
     """All leg lengths and per-drone leg times of a mission."""
-    boxes = [(o.box.lo, o.box.hi) for o in mission.obstacles]
-    margin = max(DETOUR_MARGIN, mission.safety.epsilon)
-    obs = Obstacles.from_boxes(boxes, mission.workspace.hi[2], margin)
+    obs = mission_obstacles(mission)
     stations = np.array([s.box.center for s in mission.stations], dtype=np.float64).reshape(-1, 3)
     homes = np.array([h.box.center for h in mission.homes], dtype=np.float64).reshape(-1, 3)
     nodes = np.vstack([stations, homes])
@@ -130,8 +134,8 @@ def geometry(mission: Mission) -> Geometry:
     rank = _rank(mission, targets)
     cap = max((d.capacity for d in mission.drones), default=1)
     w = _window(len(mission.targets), min(cap, len(mission.targets))) if len(targets) else 0
-    near = np.abs(rank[:, None] - rank[None, :]) < max(w, 1)
-    tt_tab = leg_table(targets, targets, obs, near)
+    checked = np.abs(rank[:, None] - rank[None, :]) < max(w, 1)
+    tt_tab = leg_table(targets, targets, obs, checked)
     tn_tab = leg_table(targets, nodes, obs)
     sn_tab = leg_table(stations, nodes, obs)
     pt_tab = leg_table(pads, targets, obs)
@@ -186,6 +190,7 @@ def geometry(mission: Mission) -> Geometry:
             [math.ceil(d.available_from / tm.period - 1e-9) for d in mission.drones],
             dtype=np.int64,
         ),
+        checked=checked,
     )
 
 

@@ -74,13 +74,19 @@ class DronePlan:
 class SolveStatus(enum.Enum):
     OPTIMAL = "optimal"
     GAP_LIMIT = "gap_limit"
+    WORK_LIMIT = "work_limit"
+    """The deterministic work limits stopped the search with the gap above its target."""
     TIME_LIMIT = "time_limit"
     INFEASIBLE = "infeasible"
 
 
 @dataclass(frozen=True, slots=True)
 class Plan:
-    """Who installs which diverter, in which sortie, and when."""
+    """Who installs which diverter, in which sortie, and when. `bound` is a proven lower
+    bound of the objective over every plan of the mission and `gap` is measured against it;
+    OPTIMAL means the gap is within its target, WORK_LIMIT that the deterministic work limits
+    stopped the search above it, TIME_LIMIT that the wall-clock safety net did (not
+    reproducible)."""
 
     mission: str
     objective_kind: ObjectiveKind
@@ -91,6 +97,9 @@ class Plan:
     drones: tuple[DronePlan, ...]
     total_distance: float
     makespan: float
+    candidate_bound: float = 0.0
+    """Lower bound over the plans made of the stage's candidate sorties only (a restricted
+    model: not a bound of the mission; `bound` is)."""
 
     def drone_plan(self, name: str) -> DronePlan:
         return next(p for p in self.drones if p.drone == name)
