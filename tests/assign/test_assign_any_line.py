@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import multiprocessing
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -57,6 +58,11 @@ def test_two_wire_bent_line_gets_a_plan_within_its_binding_horizon(
         assert all(p.sorties for p in active)
 
 
+@pytest.mark.slow
+@pytest.mark.skipif(
+    not os.environ.get("MISSIONC_SLOW"),
+    reason="a second heuristic run of the bent line (20 s; MISSIONC_SLOW=1)",
+)
 def test_the_plan_is_never_worse_than_the_heuristic_alone(
     plans: dict[ObjectiveKind, Plan],
 ) -> None:
